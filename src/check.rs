@@ -1,0 +1,187 @@
+//! What a configuration implies, before any work (`landing-fsi check`).
+
+use crate::config::{Config, WettedSurface, BUOYANCY_TOLERANCE};
+use crate::mesh::Mesh;
+use crate::structure::Structure;
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::fmt;
+
+/// The facts a run will rest on, derived from a valid configuration.
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckReport {
+    /// Total boundary elements N.
+    pub elements: usize,
+    /// Free-surface elements per side N_f.
+    pub free_surface_per_side: usize,
+    /// Wetted interface elements N_S.
+    pub interface_elements: usize,
+    /// Vertical end elements (both ends together; `closed` only).
+    pub side_elements: usize,
+    /// Interface element length L/N_S (m).
+    pub interface_element_length: f64,
+    /// Free-surface element length (m).
+    pub free_surface_element_length: f64,
+    /// Extent of the truncated free surface beyond each beam end (m).
+    pub free_surface_extent: f64,
+    /// Log-kernel length R0 (m).
+    pub log_kernel_length: f64,
+    /// Time step (s).
+    pub dt: f64,
+    /// Steps in the run.
+    pub steps: usize,
+    /// Time of the last step (s).
+    pub end_time: f64,
+    /// When the aircraft stops (s), if it does before the end.
+    pub stop_time: Option<f64>,
+    /// Where it stops or is at the end (m).
+    pub final_x: f64,
+    /// Smallest and largest contact position (m).
+    pub contact_range: (f64, f64),
+    /// m_f (kg/m).
+    pub floating_mass: f64,
+    /// ρ d (kg/m).
+    pub displaced_mass: f64,
+    /// |m_f − ρd|/ρd.
+    pub buoyancy_mismatch: f64,
+    /// Whether buoyancy balances within the tolerance.
+    pub buoyancy_balanced: bool,
+    /// First non-zero frequency of the landing beam on its grounded spring (Hz).
+    pub landing_system_frequency: f64,
+    /// Floating beam's hydrostatic heave frequency √(ρg/m_f)/2π (Hz),
+    /// without added mass.
+    pub hydrostatic_heave_frequency: f64,
+    /// Fastest wave of period ≤ the run time: deep-water group speed g T/(4π) (m/s).
+    pub fastest_wave_speed: f64,
+    /// Time for it to reach the truncated ends (s).
+    pub wave_arrival_time: f64,
+    /// Whether that is after the end of the run.
+    pub ends_unreached: bool,
+}
+
+impl CheckReport {
+    /// Derive the report from a validated configuration.
+    pub fn new(c: &Config) -> CheckReport {
+        let w = &c.water;
+        let fb = &c.floating_beam;
+        let free_len = w.free_surface_element_length.expect("resolved");
+        let mesh = Mesh::landing(
+            fb.length,
+            fb.draft,
+            w.interface_elements,
+            w.free_surface_elements_per_side,
+            free_len,
+            w.wetted_surface,
+        );
+        let side_elements =
+            mesh.len() - 2 * w.free_surface_elements_per_side - w.interface_elements;
+        let steps = c.steps();
+        let end_time = steps as f64 * c.time.step;
+        let rollout = c.rollout();
+        let stop_time = rollout.stop_time().filter(|&t| t <= end_time);
+        let displaced = w.density * fb.draft;
+        let mismatch = ((fb.mass_per_length - displaced) / displaced).abs();
+        let structure = Structure::new(c);
+        let landing_system_frequency = structure
+            .grounded_landing_frequencies()
+            .into_iter()
+            .find(|&f| f > 1e-6)
+            .unwrap_or(0.0);
+        let extent = w.free_surface_elements_per_side as f64 * free_len;
+        let speed = c.gravity * end_time / (4.0 * PI);
+        let arrival = extent / speed;
+        debug_assert!(w.wetted_surface != WettedSurface::Closed || side_elements >= 2);
+        CheckReport {
+            elements: mesh.len(),
+            free_surface_per_side: w.free_surface_elements_per_side,
+            interface_elements: w.interface_elements,
+            side_elements,
+            interface_element_length: fb.length / w.interface_elements as f64,
+            free_surface_element_length: free_len,
+            free_surface_extent: extent,
+            log_kernel_length: w.log_kernel_length.expect("resolved"),
+            dt: c.time.step,
+            steps,
+            end_time,
+            stop_time,
+            final_x: rollout.position(end_time),
+            contact_range: rollout.range(end_time),
+            floating_mass: fb.mass_per_length,
+            displaced_mass: displaced,
+            buoyancy_mismatch: mismatch,
+            buoyancy_balanced: mismatch <= BUOYANCY_TOLERANCE,
+            landing_system_frequency,
+            hydrostatic_heave_frequency: (w.density * c.gravity / fb.mass_per_length).sqrt()
+                / (2.0 * PI),
+            fastest_wave_speed: speed,
+            wave_arrival_time: arrival,
+            ends_unreached: arrival > end_time,
+        }
+    }
+}
+
+impl fmt::Display for CheckReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "elements        N = {} ({} free surface per side, {} interface, {} side)",
+            self.elements, self.free_surface_per_side, self.interface_elements, self.side_elements
+        )?;
+        writeln!(
+            f,
+            "element length  interface {:.6} m, free surface {:.6} m; free surface reaches {:.3} m beyond each end",
+            self.interface_element_length, self.free_surface_element_length, self.free_surface_extent
+        )?;
+        writeln!(
+            f,
+            "log kernel      ln(r/R0), R0 = {} m",
+            self.log_kernel_length
+        )?;
+        writeln!(
+            f,
+            "time            {} steps of {} s to t = {} s",
+            self.steps, self.dt, self.end_time
+        )?;
+        match self.stop_time {
+            Some(t) => writeln!(
+                f,
+                "aircraft        stops at t = {t:.6} s at X = {:.6} m",
+                self.final_x
+            )?,
+            None => writeln!(
+                f,
+                "aircraft        still rolling at the end, at X = {:.6} m",
+                self.final_x
+            )?,
+        }
+        writeln!(
+            f,
+            "contact         X_C within [{:.6}, {:.6}] m: on the deck",
+            self.contact_range.0, self.contact_range.1
+        )?;
+        writeln!(
+            f,
+            "buoyancy        m_f = {} kg/m, ρd = {} kg/m: {} (mismatch {:.2e})",
+            self.floating_mass,
+            self.displaced_mass,
+            if self.buoyancy_balanced {
+                "balanced"
+            } else {
+                "NOT balanced"
+            },
+            self.buoyancy_mismatch
+        )?;
+        writeln!(
+            f,
+            "frequencies     landing beam on grounded gear {:.4} Hz; floating beam hydrostatic heave {:.4} Hz",
+            self.landing_system_frequency, self.hydrostatic_heave_frequency
+        )?;
+        write!(
+            f,
+            "truncation      fastest wave of period ≤ run time moves at {:.3} m/s and reaches the ends after {:.1} s: {}",
+            self.fastest_wave_speed,
+            self.wave_arrival_time,
+            if self.ends_unreached { "after the run ends" } else { "BEFORE the run ends (results past then see the truncation)" }
+        )
+    }
+}

@@ -1,0 +1,521 @@
+//! The run configuration: one JSON document, SI units throughout
+//! (MODEL.md §9). `schemas/config.schema.json` describes the same fields
+//! for editors; this module is the authority and refuses anything it does
+//! not understand before any work is done.
+
+use crate::kinematics::Rollout;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The paper's §7.2 landing case, the default run (shipped as
+/// `examples/paper-7.2.json`; embedded so it cannot drift from the file).
+pub const PAPER_7_2: &str = include_str!("../examples/paper-7.2.json");
+
+/// Relative tolerance on floating equilibrium m_f = ρ d (MODEL.md §6).
+pub const BUOYANCY_TOLERANCE: f64 = 1e-6;
+
+/// A complete landing configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// JSON Schema reference for editors (ignored).
+    #[serde(rename = "$schema", default, skip_serializing_if = "Option::is_none")]
+    pub schema: Option<String>,
+    /// Free text describing the case (ignored by the solver).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Gravitational acceleration g (m/s²).
+    pub gravity: f64,
+    /// The aircraft, idealised as an elastic beam.
+    pub landing_beam: LandingBeam,
+    /// The floating platform.
+    pub floating_beam: FloatingBeam,
+    /// The landing gear: a vertical spring and damper at the landing beam's centre.
+    pub gear: Gear,
+    /// Where and how the aircraft touches down.
+    pub touchdown: Touchdown,
+    /// The water and its boundary-element discretisation.
+    pub water: Water,
+    /// Time stepping.
+    pub time: Time,
+    /// Where profiles are sampled for output.
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// The landing beam (aircraft).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LandingBeam {
+    /// Length l (m).
+    pub length: f64,
+    /// Bending stiffness E_l I_l (N m²).
+    pub bending_stiffness: f64,
+    /// Mass per length m_l (kg/m).
+    pub mass_per_length: f64,
+    /// Number of dry modes M_l (including heave and pitch).
+    pub modes: usize,
+}
+
+/// The floating beam (platform).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FloatingBeam {
+    /// Length L (m).
+    pub length: f64,
+    /// Thickness h (m).
+    pub thickness: f64,
+    /// Draft d (m).
+    pub draft: f64,
+    /// Bending stiffness E_f I_f (N m²).
+    pub bending_stiffness: f64,
+    /// Mass per length m_f (kg/m); must equal ρ d.
+    pub mass_per_length: f64,
+    /// Number of dry modes M_f (including heave and pitch).
+    pub modes: usize,
+}
+
+/// The landing gear.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gear {
+    /// Spring stiffness K (N/m); 0 means no spring.
+    pub stiffness: f64,
+    /// Damping coefficient C (N s/m); 0 means no damper.
+    pub damping: f64,
+    /// Free length of the spring l_K (m).
+    pub free_length: f64,
+}
+
+/// Touchdown state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Touchdown {
+    /// Contact position X_0 along the floating beam (m, 0 = its middle).
+    pub x: f64,
+    /// Height Z_0 of the landing beam's centre above the floating beam's
+    /// mass centre (m); the gear spans Z_0 − h/2.
+    pub z: f64,
+    /// Horizontal speed V_X0 (m/s).
+    pub vx: f64,
+    /// Vertical speed V_Z0 (m/s, negative down).
+    pub vz: f64,
+    /// Horizontal acceleration a_X (m/s², negative brakes).
+    pub ax: f64,
+}
+
+/// Where the wetted interface sits (D1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WettedSurface {
+    /// At Z = −d under the beam, the ends open (the paper's 2N_f + N_S).
+    Draft,
+    /// At the waterline Z = 0: a thin plate, every element collinear.
+    Waterline,
+    /// `draft` plus vertical elements on the beam's ends: a closed boundary.
+    Closed,
+}
+
+/// How G̃ = ∫_S ln r f dl is integrated (D3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GtildeRule {
+    /// The mode shape varies along the element: quadrature to ≲1e-10.
+    Exact,
+    /// The mode shape taken at the element centre.
+    Centre,
+}
+
+/// Initial accelerations (D2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialState {
+    /// The incompressible water answers the first acceleration at once.
+    Consistent,
+    /// Φ̇ = 0 everywhere at t = 0, as eq. (14) reads literally.
+    Paper,
+}
+
+/// Water and its boundary elements.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Water {
+    /// Density ρ (kg/m³).
+    pub density: f64,
+    /// Elements on the wetted interface N_S.
+    pub interface_elements: usize,
+    /// Free-surface elements on each side N_f.
+    pub free_surface_elements_per_side: usize,
+    /// Wetted-surface geometry (D1); default `closed`.
+    #[serde(default = "default_surface")]
+    pub wetted_surface: WettedSurface,
+    /// Rule for G̃ (D3); default `exact`.
+    #[serde(default = "default_gtilde")]
+    pub gtilde_rule: GtildeRule,
+    /// Free-surface element length (m); default L/N_S (D9).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub free_surface_element_length: Option<f64>,
+    /// Length scale R0 of the log kernel ln(r/R0) (m); default: the span of
+    /// the truncated free surface (D11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub log_kernel_length: Option<f64>,
+}
+
+/// Time stepping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Time {
+    /// Time step Δt (s).
+    pub step: f64,
+    /// End time (s).
+    pub end: f64,
+    /// Newmark α; default 1/4.
+    #[serde(default = "default_alpha")]
+    pub newmark_alpha: f64,
+    /// Newmark δ; default 1/2.
+    #[serde(default = "default_delta")]
+    pub newmark_delta: f64,
+    /// Initial accelerations (D2); default `consistent`.
+    #[serde(default = "default_initial")]
+    pub initial_state: InitialState,
+}
+
+/// Output sampling.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Points X̄ on the floating beam where W is reported (m); default:
+    /// the ends, quarter points and middle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floating_points: Option<Vec<f64>>,
+    /// Number of evenly spaced points on the landing beam where w is
+    /// reported (ends included); default 21.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landing_points: Option<usize>,
+}
+
+fn default_surface() -> WettedSurface {
+    WettedSurface::Closed
+}
+fn default_gtilde() -> GtildeRule {
+    GtildeRule::Exact
+}
+fn default_alpha() -> f64 {
+    0.25
+}
+fn default_delta() -> f64 {
+    0.5
+}
+fn default_initial() -> InitialState {
+    InitialState::Consistent
+}
+
+/// One thing wrong with a configuration: where, what, and the rule broken.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    /// Field path, e.g. `floating_beam.draft`.
+    pub path: String,
+    /// The offending value as written (or `-` when there is none).
+    pub value: String,
+    /// The rule it breaks.
+    pub rule: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.value.is_empty() {
+            write!(f, "{}: {}", self.path, self.rule)
+        } else {
+            write!(f, "{} = {}: {}", self.path, self.value, self.rule)
+        }
+    }
+}
+
+/// Every problem found in a configuration (never empty).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigErrors(pub Vec<ConfigError>);
+
+impl fmt::Display for ConfigErrors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, e) in self.0.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ConfigErrors {}
+
+impl Config {
+    /// The paper's §7.2 case.
+    pub fn paper() -> Config {
+        Config::from_json(PAPER_7_2).expect("the embedded paper case is valid")
+    }
+
+    /// Parse and validate a JSON document; every default is filled in.
+    pub fn from_json(text: &str) -> Result<Config, ConfigErrors> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let config: Config = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            ConfigErrors(vec![ConfigError {
+                path: if path == "." {
+                    "(document)".into()
+                } else {
+                    path
+                },
+                value: String::new(),
+                rule: strip_position(&inner.to_string()),
+            }])
+        })?;
+        config.validated()
+    }
+
+    /// Validate, then fill every default that depends on other fields.
+    pub fn validated(mut self) -> Result<Config, ConfigErrors> {
+        let errors = self.problems();
+        if !errors.is_empty() {
+            return Err(ConfigErrors(errors));
+        }
+        let fb = &self.floating_beam;
+        let w = &mut self.water;
+        let free_len = *w
+            .free_surface_element_length
+            .get_or_insert(fb.length / w.interface_elements as f64);
+        let span = fb.length + 2.0 * w.free_surface_elements_per_side as f64 * free_len;
+        w.log_kernel_length.get_or_insert(span);
+        let half = 0.5 * fb.length;
+        self.output
+            .floating_points
+            .get_or_insert_with(|| vec![-half, -0.5 * half, 0.0, 0.5 * half, half]);
+        self.output.landing_points.get_or_insert(21);
+        Ok(self)
+    }
+
+    /// Number of time steps (the run ends at the last step ≤ `time.end`).
+    pub fn steps(&self) -> usize {
+        (self.time.end / self.time.step * (1.0 + 1e-12)).floor() as usize
+    }
+
+    /// The aircraft's prescribed horizontal motion.
+    pub fn rollout(&self) -> Rollout {
+        Rollout {
+            x0: self.touchdown.x,
+            v0: self.touchdown.vx,
+            a: self.touchdown.ax,
+        }
+    }
+
+    /// Every broken rule (empty when the configuration is sound).
+    pub fn problems(&self) -> Vec<ConfigError> {
+        let mut p = Problems::default();
+        let c = self;
+        p.positive("gravity", c.gravity);
+        let lb = &c.landing_beam;
+        p.positive("landing_beam.length", lb.length);
+        p.positive("landing_beam.bending_stiffness", lb.bending_stiffness);
+        p.positive("landing_beam.mass_per_length", lb.mass_per_length);
+        p.modes("landing_beam.modes", lb.modes);
+        let fb = &c.floating_beam;
+        p.positive("floating_beam.length", fb.length);
+        p.positive("floating_beam.thickness", fb.thickness);
+        p.positive("floating_beam.draft", fb.draft);
+        p.positive("floating_beam.bending_stiffness", fb.bending_stiffness);
+        p.positive("floating_beam.mass_per_length", fb.mass_per_length);
+        p.modes("floating_beam.modes", fb.modes);
+        if fb.draft.is_finite() && fb.thickness.is_finite() && fb.draft > fb.thickness {
+            p.push(
+                "floating_beam.draft",
+                fb.draft,
+                format!(
+                    "must not exceed floating_beam.thickness = {} (the beam would sink)",
+                    fb.thickness
+                ),
+            );
+        }
+        let g = &c.gear;
+        p.non_negative("gear.stiffness", g.stiffness);
+        p.non_negative("gear.damping", g.damping);
+        p.positive("gear.free_length", g.free_length);
+        let t = &c.touchdown;
+        for (name, v) in [
+            ("x", t.x),
+            ("z", t.z),
+            ("vx", t.vx),
+            ("vz", t.vz),
+            ("ax", t.ax),
+        ] {
+            p.finite(&format!("touchdown.{name}"), v);
+        }
+        let w = &c.water;
+        p.positive("water.density", w.density);
+        if w.interface_elements < 4 || w.interface_elements < fb.modes {
+            p.push(
+                "water.interface_elements",
+                w.interface_elements,
+                format!(
+                    "must be at least 4 and at least floating_beam.modes = {} (each mode needs elements to be seen by the water)",
+                    fb.modes
+                ),
+            );
+        }
+        if w.free_surface_elements_per_side < 10 {
+            p.push(
+                "water.free_surface_elements_per_side",
+                w.free_surface_elements_per_side,
+                "must be at least 10".to_string(),
+            );
+        }
+        if let Some(l) = w.free_surface_element_length {
+            p.positive("water.free_surface_element_length", l);
+        }
+        if let Some(r0) = w.log_kernel_length {
+            p.positive("water.log_kernel_length", r0);
+        }
+        let tm = &c.time;
+        p.positive("time.step", tm.step);
+        p.positive("time.end", tm.end);
+        if tm.step.is_finite() && tm.end.is_finite() && tm.step > 0.0 && tm.end > 0.0 {
+            if tm.end < tm.step {
+                p.push(
+                    "time.end",
+                    tm.end,
+                    format!("must be at least one time.step = {}", tm.step),
+                );
+            } else if tm.end / tm.step > 1e8 {
+                p.push("time.end", tm.end, "must be at most 1e8 steps".to_string());
+            }
+        }
+        let (al, de) = (tm.newmark_alpha, tm.newmark_delta);
+        p.finite("time.newmark_alpha", al);
+        p.finite("time.newmark_delta", de);
+        if al.is_finite() && de.is_finite() {
+            if de < 0.5 {
+                p.push(
+                    "time.newmark_delta",
+                    de,
+                    "must be at least 1/2 (Newmark is unconditionally stable only for δ ≥ 1/2)"
+                        .into(),
+                );
+            } else if al < 0.25 * (de + 0.5) * (de + 0.5) * (1.0 - 1e-12) {
+                p.push(
+                    "time.newmark_alpha",
+                    al,
+                    format!(
+                        "must be at least (δ + 1/2)²/4 = {} for δ = {de} (unconditional stability)",
+                        0.25 * (de + 0.5) * (de + 0.5)
+                    ),
+                );
+            }
+        }
+        // Physical consistency: only once the pieces are individually sound.
+        if p.0.is_empty() {
+            let md = w.density * fb.draft;
+            if ((fb.mass_per_length - md) / md).abs() > BUOYANCY_TOLERANCE {
+                p.push(
+                    "floating_beam.mass_per_length",
+                    fb.mass_per_length,
+                    format!(
+                        "must equal water.density × floating_beam.draft = {md} (floating equilibrium, relative tolerance {BUOYANCY_TOLERANCE:e})"
+                    ),
+                );
+            }
+            let gap = t.z - 0.5 * fb.thickness;
+            if gap <= 0.0 {
+                p.push(
+                    "touchdown.z",
+                    t.z,
+                    format!(
+                        "must be above the deck, floating_beam.thickness/2 = {} (the gear spans z − h/2)",
+                        0.5 * fb.thickness
+                    ),
+                );
+            }
+            let half = 0.5 * fb.length;
+            let (lo, hi) = c.rollout().range(tm.end);
+            if lo < -half || hi > half {
+                let (where_, x) = if lo < -half {
+                    ("leaves", lo)
+                } else {
+                    ("leaves", hi)
+                };
+                p.push(
+                    "touchdown",
+                    format!("x {} vx {} ax {}", t.x, t.vx, t.ax),
+                    format!(
+                        "the contact point {where_} the deck (reaches X = {x:.6} m; deck is [{}, {}] m) before time.end = {}",
+                        -half, half, tm.end
+                    ),
+                );
+            }
+            if let Some(pts) = &c.output.floating_points {
+                for (i, &x) in pts.iter().enumerate() {
+                    if !x.is_finite() || x.abs() > half {
+                        p.push(
+                            &format!("output.floating_points[{i}]"),
+                            x,
+                            format!(
+                                "must lie on the floating beam, within [{}, {}] m",
+                                -half, half
+                            ),
+                        );
+                    }
+                }
+            }
+            if let Some(n) = c.output.landing_points {
+                if n < 2 {
+                    p.push("output.landing_points", n, "must be at least 2".into());
+                }
+            }
+        }
+        p.0
+    }
+}
+
+/// Strip serde_json's " at line L column C" (the path says where).
+fn strip_position(msg: &str) -> String {
+    match msg.rfind(" at line ") {
+        Some(i) => msg[..i].to_string(),
+        None => msg.to_string(),
+    }
+}
+
+#[derive(Default)]
+struct Problems(Vec<ConfigError>);
+
+impl Problems {
+    fn push(&mut self, path: &str, value: impl fmt::Display, rule: String) {
+        self.0.push(ConfigError {
+            path: path.to_string(),
+            value: value.to_string(),
+            rule,
+        });
+    }
+    fn finite(&mut self, path: &str, v: f64) {
+        if !v.is_finite() {
+            self.push(path, v, "must be a finite number".into());
+        }
+    }
+    fn positive(&mut self, path: &str, v: f64) {
+        if !(v.is_finite() && v > 0.0) {
+            self.push(path, v, "must be a finite number > 0".into());
+        }
+    }
+    fn non_negative(&mut self, path: &str, v: f64) {
+        if !(v.is_finite() && v >= 0.0) {
+            self.push(path, v, "must be a finite number ≥ 0".into());
+        }
+    }
+    fn modes(&mut self, path: &str, n: usize) {
+        if !(3..=200).contains(&n) {
+            self.push(
+                path,
+                n,
+                "must be between 3 and 200 (heave, pitch and at least one elastic mode)".into(),
+            );
+        }
+    }
+}

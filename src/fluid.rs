@@ -1,0 +1,364 @@
+//! The water: free-surface and interface potentials stepped with Newmark
+//! (paper eq. 38, Appendix A eq. A.3–A.8, MODEL.md §5–7).
+//!
+//! The boundary integral equation `G Φ̈ + H Φ = G̃ Q̇` is solved for Φ̇(t).
+//! With M = a4 G + a1 H and E = M⁻¹ the paper writes
+//! `Φ̇(t) = C Q̇(t) + h(t)`, `C = E G̃`,
+//! `h = E[−H Φ + (a4 G − a2 H) Φ̇ − (a5 G + a3 H) Φ̈]` (previous step).
+//! Putting H = (M − a4 G)/a1 turns h into one product with the fixed matrix
+//! EG: with v = Φ + a2 Φ̇ + a3 Φ̈,
+//! `h = EG [a4 Φ̇ − a5 Φ̈ + (a4/a1) v] − v/a1` — the same algebra, one dense
+//! pass per step instead of a solve and two products. EG is stored by
+//! mirror-symmetry block, and only its free-surface columns (G is zero on
+//! the structure's columns), so a step reads N·N_f/2 numbers.
+
+use crate::bem::{Mirror, MirrorLayers};
+use crate::config::GtildeRule;
+use crate::green::{element_integrals, log_weighted_points, Rule};
+use crate::linalg::{matvec, matvec_add, Lu};
+use crate::mesh::{ElementKind, Mesh};
+use crate::modes::BeamModes;
+use crate::newmark::Newmark;
+use faer::Mat;
+
+/// Potentials on every element at one time (m²/s, m²/s², m²/s³).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaterState {
+    /// φ on each element.
+    pub phi: Vec<f64>,
+    /// φ̇.
+    pub phi_dot: Vec<f64>,
+    /// φ̈.
+    pub phi_ddot: Vec<f64>,
+}
+
+impl WaterState {
+    /// Water at rest on `n` elements.
+    pub fn rest(n: usize) -> WaterState {
+        WaterState {
+            phi: vec![0.0; n],
+            phi_dot: vec![0.0; n],
+            phi_ddot: vec![0.0; n],
+        }
+    }
+}
+
+/// Scratch for one fluid step (allocated once).
+#[derive(Debug, Clone)]
+pub struct WaterWork {
+    /// v = Φ + a2 Φ̇ + a3 Φ̈ of the previous step.
+    pub v: Vec<f64>,
+    /// h(t), the history part of Φ̇(t).
+    pub h: Vec<f64>,
+    w_full: Vec<f64>,
+    w_sym: Vec<f64>,
+    w_anti: Vec<f64>,
+    y_sym: Vec<f64>,
+    y_anti: Vec<f64>,
+}
+
+/// Everything about the water that does not change during a run.
+pub struct Water {
+    /// The boundary.
+    pub mesh: Mesh,
+    /// g (m/s²).
+    pub gravity: f64,
+    /// ρ (kg/m³).
+    pub density: f64,
+    /// Log-kernel length R0 (m).
+    pub kernel_length: f64,
+    mirror: Mirror,
+    nm: Newmark,
+    /// EG₊ restricted to the free-surface columns of the left half.
+    eg_sym: Mat<f64>,
+    /// EG₋ likewise.
+    eg_anti: Mat<f64>,
+    /// C = E G̃ (N × M_f).
+    pub c: Mat<f64>,
+    /// G̃ (N × M_f), m².
+    pub gtilde: Mat<f64>,
+    /// C_d (M_f × N_S): ρ ∫_{l_j} f_i dX, kg/m².
+    pub cd: Mat<f64>,
+    /// The instantaneous map Q̈(0) → Φ̇ on the structure's elements (D2).
+    pub added_mass_map: Mat<f64>,
+}
+
+/// Why the water operator could not be built.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum WaterError {
+    /// A factorisation met a zero pivot.
+    #[error("the boundary-element matrix {0} is singular")]
+    Singular(&'static str),
+}
+
+impl Water {
+    /// Integrate, factorise and precompute for the given mesh and modes.
+    pub fn new(
+        mesh: Mesh,
+        modes: &BeamModes,
+        gravity: f64,
+        density: f64,
+        kernel_length: f64,
+        rule: GtildeRule,
+        nm: Newmark,
+    ) -> Result<Water, WaterError> {
+        let n = mesh.len();
+        let nf = mesh.free_per_side;
+        let layers = MirrorLayers::new(&mesh, kernel_length);
+        let mirror = layers.mirror;
+        let gtilde = gtilde(&mesh, modes, rule, kernel_length);
+        let (gt_sym, gt_anti) = mirror.split_columns(&gtilde);
+
+        // One symmetry block: M = a4 G + a1 H, EG and C = E G̃; and the
+        // consistent-start matrix A = [G_free | H_structure].
+        let block = |single: &Mat<f64>, double: &Mat<f64>, gt: &Mat<f64>, name: &'static str| {
+            let m = single.nrows();
+            let g_free = Mat::from_fn(m, nf, |i, j| single[(i, j)] / gravity);
+            let mm = Mat::from_fn(m, m, |i, j| {
+                let g = if j < nf { g_free[(i, j)] } else { 0.0 };
+                nm.a4 * g + nm.a1 * double[(i, j)]
+            });
+            let lu = Lu::new(mm).ok_or(WaterError::Singular(name))?;
+            let eg = lu.solve(g_free.as_ref());
+            let c = lu.solve(gt.as_ref());
+            let a = Mat::from_fn(m, m, |i, j| {
+                if j < nf {
+                    g_free[(i, j)]
+                } else {
+                    double[(i, j)]
+                }
+            });
+            let s = Lu::new(a)
+                .ok_or(WaterError::Singular("A (consistent start)"))?
+                .solve(gt.as_ref());
+            Ok::<_, WaterError>((eg, c, s))
+        };
+        let (sym, anti) = rayon::join(
+            || {
+                block(
+                    &layers.single_sym,
+                    &layers.double_sym,
+                    &gt_sym,
+                    "a4 G + a1 H (symmetric)",
+                )
+            },
+            || {
+                block(
+                    &layers.single_anti,
+                    &layers.double_anti,
+                    &gt_anti,
+                    "a4 G + a1 H (antisymmetric)",
+                )
+            },
+        );
+        let (eg_sym, c_sym, s_sym) = sym?;
+        let (eg_anti, c_anti, s_anti) = anti?;
+        drop(layers);
+        let c = mirror.join_columns(&c_sym, &c_anti);
+        let s_full = mirror.join_columns(&s_sym, &s_anti);
+        let st = mesh.structure_range();
+        let added_mass_map = Mat::from_fn(st.len(), modes.len(), |i, j| s_full[(st.start + i, j)]);
+        let cd = Mat::from_fn(modes.len(), mesh.interface.len(), |m, j| {
+            let e = &mesh.elements[mesh.interface.start + j];
+            density * modes.integral(m, e.start[0], e.end[0])
+        });
+        let _ = n;
+        Ok(Water {
+            mesh,
+            gravity,
+            density,
+            kernel_length,
+            mirror,
+            nm,
+            eg_sym,
+            eg_anti,
+            c,
+            gtilde,
+            cd,
+            added_mass_map,
+        })
+    }
+
+    /// Number of elements N.
+    pub fn len(&self) -> usize {
+        self.mesh.len()
+    }
+
+    /// Whether there are no elements.
+    pub fn is_empty(&self) -> bool {
+        self.mesh.is_empty()
+    }
+
+    /// Scratch buffers for [`Water::history`].
+    pub fn work(&self) -> WaterWork {
+        let n = self.len();
+        let nf = self.mesh.free_per_side;
+        WaterWork {
+            v: vec![0.0; n],
+            h: vec![0.0; n],
+            w_full: vec![0.0; n],
+            w_sym: vec![0.0; nf],
+            w_anti: vec![0.0; nf],
+            y_sym: vec![0.0; self.mirror.n_sym()],
+            y_anti: vec![0.0; self.mirror.n_anti()],
+        }
+    }
+
+    /// h(t) and v from the previous state (A.5 without the C Q̇ term).
+    pub fn history(&self, s: &WaterState, w: &mut WaterWork) {
+        let nm = &self.nm;
+        let n = self.len();
+        let nf = self.mesh.free_per_side;
+        let k = nm.a4 / nm.a1;
+        for i in 0..n {
+            w.v[i] = s.phi[i] + nm.a2 * s.phi_dot[i] + nm.a3 * s.phi_ddot[i];
+            w.w_full[i] = nm.a4 * s.phi_dot[i] - nm.a5 * s.phi_ddot[i] + k * w.v[i];
+        }
+        // Only the free-surface entries meet nonzero columns of G; the left
+        // free surface holds the first N_f pair representatives.
+        for i in 0..nf {
+            let (p, q) = (w.w_full[i], w.w_full[n - 1 - i]);
+            w.w_sym[i] = 0.5 * (p + q);
+            w.w_anti[i] = 0.5 * (p - q);
+        }
+        let (eg_sym, eg_anti) = (&self.eg_sym, &self.eg_anti);
+        let (ws, wa, ys, ya) = (&w.w_sym, &w.w_anti, &mut w.y_sym, &mut w.y_anti);
+        rayon::join(
+            || matvec(ys, eg_sym.as_ref(), ws),
+            || matvec(ya, eg_anti.as_ref(), wa),
+        );
+        self.mirror.join(&w.y_sym, &w.y_anti, &mut w.h);
+        let inv_a1 = 1.0 / nm.a1;
+        for (h, v) in w.h.iter_mut().zip(&w.v) {
+            *h -= v * inv_a1;
+        }
+    }
+
+    /// Complete the step: Φ̇ = C Q̇ + h, then Φ (A.3) and Φ̈ (A.4).
+    pub fn advance(&self, s: &mut WaterState, q_dot: &[f64], w: &WaterWork) {
+        let nm = &self.nm;
+        // Φ̇ into the φ̇ slot, keeping the old value for A.4.
+        for i in 0..self.len() {
+            let old = s.phi_dot[i];
+            let mut new = w.h[i];
+            for (m, &qd) in q_dot.iter().enumerate() {
+                new += self.c[(i, m)] * qd;
+            }
+            s.phi_dot[i] = new;
+            s.phi[i] = nm.a1 * new + w.v[i];
+            s.phi_ddot[i] = nm.a4 * (new - old) + nm.a5 * s.phi_ddot[i];
+        }
+    }
+
+    /// `out = C_2 Q̇ + h_2` style helper: rows of `C` on the interface times
+    /// `x`, added into `out` (length N_S).
+    pub fn interface_c_times(&self, x: &[f64], out: &mut [f64]) {
+        let r = self.mesh.interface.clone();
+        for (k, i) in r.enumerate() {
+            let mut acc = 0.0;
+            for (m, &xm) in x.iter().enumerate() {
+                acc += self.c[(i, m)] * xm;
+            }
+            out[k] += acc;
+        }
+    }
+
+    /// `out = C_d x` (x on the interface, out per mode), N/m per unit.
+    pub fn cd_times(&self, x: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        matvec_add(out, self.cd.as_ref(), x, 1.0);
+    }
+}
+
+/// G̃_im = ∫_S ln(r_i/R0) f_m(X) dl over the interface elements (m), for
+/// every collocation point i and floating-beam mode m (D3).
+pub fn gtilde(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: f64) -> Mat<f64> {
+    use rayon::prelude::*;
+    let n = mesh.len();
+    let nm = modes.len();
+    let ln_r0 = r0.ln();
+    let gauss = Rule::gauss(16);
+    let singular = Rule::gauss(24);
+    let interface: Vec<_> = mesh.elements[mesh.interface.clone()].to_vec();
+    // Per element: mode values at the centre and (f − f_c) at the Gauss
+    // points of the whole element (reused by every far row).
+    let centre: Vec<Vec<f64>> = interface
+        .iter()
+        .map(|e| (0..nm).map(|m| modes.value(m, e.centre[0])).collect())
+        .collect();
+    let table: Vec<Vec<f64>> = interface
+        .iter()
+        .zip(&centre)
+        .map(|(e, fc)| {
+            let h = 0.5 * e.length;
+            let mut t = Vec::with_capacity(gauss.nodes.len() * nm);
+            for &x in &gauss.nodes {
+                let xq = e.at(h * x)[0];
+                t.extend((0..nm).map(|m| modes.value(m, xq) - fc[m]));
+            }
+            t
+        })
+        .collect();
+    let integral: Vec<Vec<f64>> = interface
+        .iter()
+        .map(|e| {
+            (0..nm)
+                .map(|m| modes.integral(m, e.start[0], e.end[0]))
+                .collect()
+        })
+        .collect();
+    let rows: Vec<Vec<f64>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let p = mesh.elements[i].centre;
+            let mut row = vec![0.0; nm];
+            for (j, e) in interface.iter().enumerate() {
+                let (il, _) = element_integrals(p, e);
+                for m in 0..nm {
+                    row[m] += centre[j][m] * il - ln_r0 * integral[j][m];
+                }
+                if rule == GtildeRule::Centre {
+                    // D3 "centre": f taken at the centre, ∫ f dX replaced to match.
+                    for m in 0..nm {
+                        row[m] += ln_r0 * (integral[j][m] - centre[j][m] * e.length);
+                    }
+                    continue;
+                }
+                // ∫ ln r (f − f_c): the whole-element rule when p is at least
+                // one element length away, else graded pieces.
+                let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
+                let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
+                let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
+                let h = 0.5 * e.length;
+                let dist = (u.clamp(-h, h) - u).hypot(v);
+                if dist >= e.length {
+                    let hh = h;
+                    for (q, (&x, &w)) in gauss.nodes.iter().zip(&gauss.weights).enumerate() {
+                        let s = hh * x;
+                        let lnr = 0.5 * ((s - u) * (s - u) + v * v).ln();
+                        let wq = w * hh * lnr;
+                        let t = &table[j][q * nm..(q + 1) * nm];
+                        for m in 0..nm {
+                            row[m] += wq * t[m];
+                        }
+                    }
+                } else {
+                    let r = if dist == 0.0 { &singular } else { &gauss };
+                    log_weighted_points(p, e, r, &mut |s, wq| {
+                        let xq = e.at(s)[0];
+                        for m in 0..nm {
+                            row[m] += wq * (modes.value(m, xq) - centre[j][m]);
+                        }
+                    });
+                }
+            }
+            row
+        })
+        .collect();
+    Mat::from_fn(n, nm, |i, m| rows[i][m])
+}
+
+/// Convenience: is element `i` of `mesh` on the wetted bottom?
+pub fn is_interface(mesh: &Mesh, i: usize) -> bool {
+    mesh.elements[i].kind == ElementKind::Interface
+}

@@ -1,0 +1,41 @@
+//! # landing-fsi
+//!
+//! An aircraft landing on a floating airport: the coupled landing beam –
+//! floating beam – water model of Jin & Xing (2007), *J. Sound Vib.* 303,
+//! 371–390. Both beams move in their dry free–free modes, the water is a
+//! constant-element boundary-element model with a linear free surface on
+//! infinitely deep water, and everything is stepped with Newmark's scheme.
+//!
+//! ```no_run
+//! use landing_fsi::{Config, Model, Simulation, observe::History};
+//! use std::sync::atomic::AtomicBool;
+//! let model = Model::new(&Config::paper())?;
+//! let mut history = History::default();
+//! let end = Simulation::new(&model).run(&mut history, &AtomicBool::new(false))?;
+//! println!("{end}: peak F_i/F_0 {:?}", history.series("fi_over_f0").iter().cloned().fold(0.0, f64::min));
+//! # Ok::<(), anyhow::Error>(())
+//! ```
+//!
+//! Modules follow the physics: [`modes`] (dry beam modes), [`structure`]
+//! (modal matrices and gear), [`mesh`] / [`green`] / [`bem`] (the water's
+//! boundary, its Green function and matrices), [`fluid`] (the water's
+//! time stepping), [`stepper`] (the coupled Newmark scheme), [`observe`]
+//! (what each step shows), [`check`] (what a configuration implies).
+
+pub mod bem;
+pub mod check;
+pub mod config;
+pub mod fluid;
+pub mod green;
+pub mod kinematics;
+pub mod linalg;
+pub mod mesh;
+pub mod modes;
+pub mod newmark;
+pub mod observe;
+pub mod stepper;
+pub mod structure;
+
+pub use config::Config;
+pub use observe::{Frame, Observer, RunEnd};
+pub use stepper::{Model, ModelError, Simulation};

@@ -1,0 +1,325 @@
+//! What a run shows each step, and the one trait through which every sink
+//! (CSV history, archive, tests) receives it.
+
+use crate::fluid::WaterState;
+use crate::mesh::Mesh;
+use std::fmt;
+use std::io::Write;
+
+/// The paper's reference scales (MODEL.md §8).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Scales {
+    /// Reference length d (m).
+    pub length: f64,
+    /// p0 = ρ g d (Pa).
+    pub pressure: f64,
+    /// F0 = ρ g d l (N per unit width).
+    pub force: f64,
+    /// T0 = F0 d (N m per unit width).
+    pub moment: f64,
+}
+
+/// Energy components (J per unit width) and the balance (D8).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Energy {
+    /// ½ ẋᵀ M̃ ẋ.
+    pub kinetic: f64,
+    /// ½ qᵀK^(l)q + ½ QᵀK^(f)Q.
+    pub strain: f64,
+    /// ½ K e², e the spring's extension from free length.
+    pub gear_spring: f64,
+    /// −F_gᵀ x: the landing beam's weight (and any buoyancy imbalance).
+    pub gravity: f64,
+    /// ½ QᵀK_dQ.
+    pub hydrostatic: f64,
+    /// ½ ρ ∮ φ ∂φ/∂n dl.
+    pub water_kinetic: f64,
+    /// ½ (ρ/g) ∫ φ̇² dX on the free surface.
+    pub free_surface: f64,
+    /// ∫ C (ẇ(0) − Ẇ(X_C))² dt so far.
+    pub damper_dissipated: f64,
+    /// Work done on the structure by the contact sliding along the
+    /// deflected deck so far, ∫ −K e V_X ∂W/∂X dt.
+    pub contact_work: f64,
+    /// Sum of the stored terms.
+    pub total: f64,
+    /// total − total(0) + dissipated − contact work: zero for an exact
+    /// energy-consistent scheme.
+    pub residual: f64,
+}
+
+/// The quantities of one step, computed once and shared by every observer.
+#[derive(Debug, Clone, Default)]
+pub struct Observation {
+    /// Step number (0 = initial state).
+    pub step: usize,
+    /// Time (s).
+    pub t: f64,
+    /// Contact point X_C (m).
+    pub x_contact: f64,
+    /// Contact speed V_X (m/s).
+    pub v_contact: f64,
+    /// q, q̇, q̈ (landing modes).
+    pub q: Vec<f64>,
+    /// q̇.
+    pub q_dot: Vec<f64>,
+    /// q̈.
+    pub q_ddot: Vec<f64>,
+    /// Q, Q̇, Q̈ (floating modes).
+    pub big_q: Vec<f64>,
+    /// Q̇.
+    pub big_q_dot: Vec<f64>,
+    /// Q̈.
+    pub big_q_ddot: Vec<f64>,
+    /// W at the interface element centres (m).
+    pub w_centres: Vec<f64>,
+    /// Ẇ at the interface element centres (m/s).
+    pub w_dot_centres: Vec<f64>,
+    /// W at the output points (m).
+    pub w_points: Vec<f64>,
+    /// Ẇ at the output points (m/s).
+    pub w_dot_points: Vec<f64>,
+    /// w at the landing-beam points (m).
+    pub landing_w: Vec<f64>,
+    /// ẇ at the landing-beam points (m/s).
+    pub landing_w_dot: Vec<f64>,
+    /// Hydrodynamic pressure −ρφ̇ per interface element (Pa).
+    pub p_hydrodynamic: Vec<f64>,
+    /// Hydrostatic pressure change −ρgW per interface element (Pa).
+    pub p_hydrostatic: Vec<f64>,
+    /// Their sum p_d (Pa).
+    pub p_total: Vec<f64>,
+    /// W at the floating beam's middle (m).
+    pub w_mid: f64,
+    /// p_d at the middle (D5) (Pa).
+    pub p_mid: f64,
+    /// F_d = ∫p_d dX (N/m width): (hydrodynamic, hydrostatic).
+    pub fd_parts: (f64, f64),
+    /// T_d = ∫p_d X dX (N m / m width): (hydrodynamic, hydrostatic).
+    pub td_parts: (f64, f64),
+    /// F_i spring part K e (N).
+    pub fi_spring: f64,
+    /// F_i damper part C(ẇ − Ẇ) (N).
+    pub fi_damper: f64,
+    /// Gear compression from free length (m).
+    pub compression: f64,
+    /// w(0): the landing beam's centre height change (m, D7).
+    pub landing_z: f64,
+    /// Energies.
+    pub energy: Energy,
+}
+
+impl Observation {
+    /// F_d (N/m).
+    pub fn fd(&self) -> f64 {
+        self.fd_parts.0 + self.fd_parts.1
+    }
+    /// T_d (N).
+    pub fn td(&self) -> f64 {
+        self.td_parts.0 + self.td_parts.1
+    }
+    /// F_i (N), negative in compression (D7).
+    pub fn fi(&self) -> f64 {
+        self.fi_spring + self.fi_damper
+    }
+}
+
+/// One step as observers see it.
+pub struct Frame<'a> {
+    /// Derived quantities.
+    pub obs: &'a Observation,
+    /// Potentials on every element.
+    pub water: &'a WaterState,
+    /// The boundary (element order of `water`).
+    pub mesh: &'a Mesh,
+    /// Reference scales.
+    pub scales: Scales,
+    /// g (m/s²), for η = −φ̇/g.
+    pub gravity: f64,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunEnd {
+    /// Every step done.
+    Completed {
+        /// Steps taken.
+        steps: usize,
+    },
+    /// Stopped on request (Ctrl-C) after `steps` steps.
+    Interrupted {
+        /// Steps taken.
+        steps: usize,
+    },
+    /// The state became non-finite at `step`.
+    Diverged {
+        /// The step that failed (not observed).
+        step: usize,
+        /// Which quantity.
+        cause: String,
+    },
+}
+
+impl fmt::Display for RunEnd {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunEnd::Completed { steps } => write!(f, "completed ({steps} steps)"),
+            RunEnd::Interrupted { steps } => write!(f, "interrupted after {steps} steps"),
+            RunEnd::Diverged { step, cause } => write!(f, "diverged at step {step}: {cause}"),
+        }
+    }
+}
+
+/// A sink for the steps of a run.
+pub trait Observer {
+    /// Called for the initial state and after every step.
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()>;
+    /// Called once when the run ends, however it ends.
+    fn finish(&mut self, _end: &RunEnd) -> anyhow::Result<()> {
+        Ok(())
+    }
+}
+
+/// Several observers fed in order.
+pub struct Fanout<'a>(pub Vec<&'a mut dyn Observer>);
+
+impl Observer for Fanout<'_> {
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+        self.0.iter_mut().try_for_each(|o| o.observe(frame))
+    }
+    fn finish(&mut self, end: &RunEnd) -> anyhow::Result<()> {
+        self.0.iter_mut().try_for_each(|o| o.finish(end))
+    }
+}
+
+/// Header of the headline history (CSV and tests).
+pub const HISTORY_COLUMNS: [&str; 8] = [
+    "t",
+    "x_contact",
+    "floating_w_mid_over_d",
+    "p_mid_over_p0",
+    "fd_over_f0",
+    "td_over_t0",
+    "fi_over_f0",
+    "landing_z_mid_over_d",
+];
+
+/// The headline values of one step in the paper's scales, in
+/// [`HISTORY_COLUMNS`] order.
+pub fn headline(frame: &Frame<'_>) -> [f64; 8] {
+    let (o, s) = (frame.obs, frame.scales);
+    [
+        o.t,
+        o.x_contact,
+        o.w_mid / s.length,
+        o.p_mid / s.pressure,
+        o.fd() / s.force,
+        o.td() / s.moment,
+        o.fi() / s.force,
+        o.landing_z / s.length,
+    ]
+}
+
+/// Writes the headline history as CSV; floats in shortest round-trip form.
+pub struct CsvHistory<W: Write> {
+    out: W,
+    started: bool,
+}
+
+impl<W: Write> CsvHistory<W> {
+    /// A writer over `out`.
+    pub fn new(out: W) -> Self {
+        CsvHistory {
+            out,
+            started: false,
+        }
+    }
+}
+
+impl<W: Write> Observer for CsvHistory<W> {
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+        if !self.started {
+            writeln!(self.out, "{}", HISTORY_COLUMNS.join(","))?;
+            self.started = true;
+        }
+        let row = headline(frame);
+        let mut line = String::with_capacity(200);
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            // Display of f64 is the shortest string that reads back exactly.
+            line.push_str(&v.to_string());
+        }
+        writeln!(self.out, "{line}")?;
+        Ok(())
+    }
+    fn finish(&mut self, _end: &RunEnd) -> anyhow::Result<()> {
+        self.out.flush()?;
+        Ok(())
+    }
+}
+
+/// The headline histories kept in memory (for tests and summaries).
+#[derive(Debug, Clone, Default)]
+pub struct History {
+    /// One row per observed step, [`HISTORY_COLUMNS`] order.
+    pub rows: Vec<[f64; 8]>,
+    /// Energy per observed step.
+    pub energy: Vec<Energy>,
+    /// How the run ended.
+    pub end: Option<RunEnd>,
+}
+
+impl History {
+    /// Column `k` of [`HISTORY_COLUMNS`].
+    pub fn column(&self, k: usize) -> Vec<f64> {
+        self.rows.iter().map(|r| r[k]).collect()
+    }
+    /// Column by name.
+    pub fn series(&self, name: &str) -> Vec<f64> {
+        let k = HISTORY_COLUMNS
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("no history column {name}"));
+        self.column(k)
+    }
+}
+
+impl Observer for History {
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+        self.rows.push(headline(frame));
+        self.energy.push(frame.obs.energy);
+        Ok(())
+    }
+    fn finish(&mut self, end: &RunEnd) -> anyhow::Result<()> {
+        self.end = Some(end.clone());
+        Ok(())
+    }
+}
+
+/// Largest magnitude of each headline series and when (for the summary).
+#[derive(Debug, Clone, Default)]
+pub struct Peaks {
+    /// (column, value with sign, time) per headline column after `t`, `x`.
+    pub peaks: Vec<(&'static str, f64, f64)>,
+}
+
+impl Observer for Peaks {
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+        let row = headline(frame);
+        if self.peaks.is_empty() {
+            self.peaks = HISTORY_COLUMNS[2..]
+                .iter()
+                .map(|c| (*c, 0.0, 0.0))
+                .collect();
+        }
+        for (p, &v) in self.peaks.iter_mut().zip(&row[2..]) {
+            if v.abs() > p.1.abs() {
+                p.1 = v;
+                p.2 = row[0];
+            }
+        }
+        Ok(())
+    }
+}
