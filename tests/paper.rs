@@ -1,0 +1,168 @@
+//! The paper's §7.2 landing (MODEL.md §9): its statements checked on the
+//! simulated histories of `examples/paper-7.2.json` (the `draft` surface,
+//! ln r in metres). Each test names its measuring method. Where the model
+//! does not reproduce the paper, the test asserts what the model gives and
+//! docs/validation.md records the finding.
+
+mod common;
+use common::*;
+use landing_fsi::observe::History;
+use landing_fsi::Config;
+use std::sync::OnceLock;
+
+fn paper() -> &'static History {
+    static RUN: OnceLock<History> = OnceLock::new();
+    RUN.get_or_init(|| run(&Config::paper()).1)
+}
+
+fn series(name: &str) -> (Vec<f64>, Vec<f64>) {
+    let h = paper();
+    (h.series("t"), h.series(name))
+}
+
+/// "W/d of the middle rises to a maximum at around 0.6 s": the largest
+/// sample over the first second lies in [0.45, 0.75] s.
+#[test]
+fn midpoint_deflection_peaks_near_0_6_s() {
+    let (t, w) = series("floating_w_mid_over_d");
+    let (i, when) = extreme_in(&t, &w, 0.0, 1.0, true);
+    assert!((0.45..=0.75).contains(&when), "max W/d {} at {when} s", w[i]);
+    assert!(w[i] > 0.05, "the middle rises (elastic up-bulge), W/d = {}", w[i]);
+}
+
+/// "... and falls to its minimum at around 1.46 s as the aircraft passes":
+/// the smallest sample over the run lies in [1.40, 1.65] s.
+#[test]
+fn midpoint_deflection_lowest_as_aircraft_passes() {
+    let (t, w) = series("floating_w_mid_over_d");
+    let (i, when) = extreme_in(&t, &w, 0.0, 5.0, false);
+    assert!((1.40..=1.65).contains(&when), "min W/d {} at {when} s", w[i]);
+}
+
+/// "F_d/F_0 oscillates with a stable frequency of 7 Hz" and "F_i with the
+/// same frequency": the strongest peak of the Hann-windowed spectrum over
+/// t ∈ [0.5, 5] s within 4–20 Hz lies in [6, 8] Hz for both, and they agree
+/// to 0.1 Hz (1/(4.5 s) = 0.22 Hz is the window's resolution; the peaks are
+/// the same physical oscillation, so they coincide far better).
+#[test]
+fn resultant_and_gear_force_oscillate_near_7_hz() {
+    let (t, fd) = series("fd_over_f0");
+    let (_, fi) = series("fi_over_f0");
+    let f_d = dominant_frequency(&t, &fd, 0.5, 5.0, 4.0, 20.0);
+    let f_i = dominant_frequency(&t, &fi, 0.5, 5.0, 4.0, 20.0);
+    assert!((6.0..=8.0).contains(&f_d), "F_d peak at {f_d} Hz");
+    assert!((6.0..=8.0).contains(&f_i), "F_i peak at {f_i} Hz");
+    assert!((f_d - f_i).abs() < 0.1, "F_d {f_d} Hz vs F_i {f_i} Hz");
+    // "The landing system's 4.31 Hz is lower."
+    assert!(f_d > 4.31);
+}
+
+/// "The moment T_d/T_0 has the same frequency as F_d": same method; within
+/// the window's resolution 0.22 Hz.
+#[test]
+fn moment_has_the_force_frequency() {
+    let (t, fd) = series("fd_over_f0");
+    let (_, td) = series("td_over_t0");
+    let f_d = dominant_frequency(&t, &fd, 0.5, 5.0, 4.0, 20.0);
+    let f_t = dominant_frequency(&t, &td, 0.5, 5.0, 4.0, 20.0);
+    assert!((f_d - f_t).abs() < 0.22, "F_d {f_d} Hz vs T_d {f_t} Hz");
+}
+
+/// "The dynamic position Z/d of the middle of the landing beam decreases to
+/// its minimum at around 1.5 s": the smallest sample lies in [1.4, 1.65] s.
+#[test]
+fn landing_beam_lowest_near_1_5_s() {
+    let (t, z) = series("landing_z_mid_over_d");
+    let (i, when) = extreme_in(&t, &z, 0.0, 5.0, false);
+    assert!((1.4..=1.65).contains(&when), "min Z/d {} at {when} s", z[i]);
+}
+
+/// The gear carries the aircraft's weight once the impact has passed: the
+/// mean F_i over the last second is −m_l l g = −0.4 F_0 to 2 % (the slow
+/// swing of the deck as the aircraft brakes to a stop is what remains).
+#[test]
+fn gear_carries_the_weight() {
+    let (t, fi) = series("fi_over_f0");
+    let mean = mean_in(&t, &fi, 4.0, 5.0);
+    let weight = -20.0 * 1.0 * 9.8 / (1000.0 * 9.8 * 0.05 * 1.0);
+    assert!((mean / weight - 1.0).abs() < 0.02, "mean F_i/F_0 {mean} vs {weight}");
+}
+
+/// The mid-point pressure after 3 s (paper: "about 2.5 Hz"; its ANSYS
+/// estimate of the beam's first frequency on the water, hydrostatic force
+/// only, is 2.19 Hz). Measured as the strongest peak of the Hann-windowed
+/// spectrum over t ∈ [3, 5] s within 1–5 Hz. The model gives 2.17 Hz,
+/// converged in the number of floating modes (16, 24, 32, 40 give 2.18,
+/// 2.17, 2.17, 2.17); the paper's 2.5 Hz is not reproduced.
+/// docs/validation.md gives the wet-mode explanation.
+#[test]
+fn midpoint_pressure_settles_near_2_2_hz() {
+    let (t, p) = series("p_mid_over_p0");
+    let f = dominant_frequency(&t, &p, 3.0, 5.0, 1.0, 5.0);
+    assert!((2.05..=2.3).contains(&f), "p_mid peak at {f} Hz");
+    assert!(f < 2.5 - 0.15, "the paper's 2.5 Hz is not what the model gives: {f} Hz");
+}
+
+/// "A stiffer floating beam raises the pressure frequency": halving and
+/// doubling E_f I_f moves the late mid-point pressure peak (same method)
+/// down and up. The frequencies follow a flexural-gravity wet mode of the
+/// beam, ω² = (E_fI_f k⁴ + ρg)/(m_f + ρ/k), at k ≈ 2.4 m⁻¹: that relation
+/// predicts the three within 10 %.
+#[test]
+fn stiffer_floating_beam_raises_the_pressure_frequency() {
+    let (t, p) = series("p_mid_over_p0");
+    let f = dominant_frequency(&t, &p, 3.0, 5.0, 1.0, 5.0);
+    let mut freqs = Vec::new();
+    for factor in [0.5, 2.0] {
+        let mut c = Config::paper();
+        c.floating_beam.bending_stiffness *= factor;
+        let (_, h) = run(&c);
+        freqs.push(dominant_frequency(&h.series("t"), &h.series("p_mid_over_p0"), 3.0, 5.0, 1.0, 5.0));
+    }
+    assert!(freqs[0] < f && f < freqs[1], "EI ×0.5, ×1, ×2: {} {f} {} Hz", freqs[0], freqs[1]);
+    let wet = |ei: f64| {
+        let k: f64 = 2.4;
+        ((ei * k.powi(4) + 9800.0) / (50.0 + 1000.0 / k)).sqrt() / (2.0 * std::f64::consts::PI)
+    };
+    for (ei, fm) in [(1000.0, freqs[0]), (2000.0, f), (4000.0, freqs[1])] {
+        assert!((fm / wet(ei) - 1.0).abs() < 0.1, "EI {ei}: measured {fm} Hz, wet mode {} Hz", wet(ei));
+    }
+}
+
+/// Size of the step-to-step part of a series: rms over t ≥ 0.5 s of the
+/// second difference / 4 (exactly the amplitude of a pure (−1)ⁿ signal;
+/// a 7 Hz oscillation at Δt = 5 ms contributes only 1.2 % of its amplitude).
+fn alternating_rms(t: &[f64], x: &[f64]) -> f64 {
+    let v: Vec<f64> = (1..x.len() - 1)
+        .filter(|&i| t[i] >= 0.5)
+        .map(|i| (x[i + 1] - 2.0 * x[i] + x[i - 1]) / 4.0)
+        .collect();
+    (v.iter().map(|d| d * d).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+/// The step-to-step oscillation near the Nyquist frequency 1/(2Δt) in F_d
+/// and F_i is a feature of the scheme: the landing beam's symmetric modes
+/// 7, 9, … 15 lie above 100 Hz (mode 7 ≈ 100 Hz, mode 15 ≈ 940 Hz), where
+/// Newmark's average-acceleration rule maps them onto a rotation of nearly
+/// π per step, and the stiff damper (C = 10⁴ N s/m) feeds them from the
+/// moving contact. Evidence: keeping only the landing modes below Nyquist
+/// (M_l = 6, highest 61 Hz) or removing the damper cuts the step-to-step
+/// part of F_d more than tenfold, while the 7 Hz content stays.
+#[test]
+fn step_to_step_oscillation_comes_from_landing_modes_above_nyquist() {
+    let (t, fd) = series("fd_over_f0");
+    let full = alternating_rms(&t, &fd);
+    let mut c = Config::paper();
+    c.landing_beam.modes = 6;
+    let (_, h6) = run(&c);
+    let below = alternating_rms(&h6.series("t"), &h6.series("fd_over_f0"));
+    let mut c = Config::paper();
+    c.gear.damping = 0.0;
+    let (_, h0) = run(&c);
+    let undamped = alternating_rms(&h0.series("t"), &h0.series("fd_over_f0"));
+    assert!(full > 0.01, "the paper run shows it: rms {full} F_0");
+    assert!(below < full / 10.0, "M_l = 6: {below} vs {full}");
+    assert!(undamped < full / 10.0, "C = 0: {undamped} vs {full}");
+    let f6 = dominant_frequency(&h6.series("t"), &h6.series("fd_over_f0"), 0.5, 5.0, 4.0, 20.0);
+    assert!((6.0..=8.0).contains(&f6), "the 7 Hz oscillation stays: {f6} Hz");
+}
