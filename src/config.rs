@@ -258,17 +258,25 @@ impl Config {
     /// Parse and validate a JSON document; every default is filled in.
     pub fn from_json(text: &str) -> Result<Config, ConfigErrors> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let config: Config = serde_path_to_error::deserialize(de).map_err(|e| {
+        let config: Config = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
             ConfigErrors(vec![ConfigError {
-                path: if path == "." {
+                path: if path == "." || path == "?" {
                     "(document)".into()
                 } else {
                     path
                 },
+                value: number_token(text, &inner),
+                rule: json_rule(&inner),
+            }])
+        })?;
+        // Anything but whitespace after the document is malformed JSON.
+        de.end().map_err(|e| {
+            ConfigErrors(vec![ConfigError {
+                path: "(document)".into(),
                 value: String::new(),
-                rule: strip_position(&inner.to_string()),
+                rule: json_rule(&e),
             }])
         })?;
         config.validated()
@@ -475,12 +483,38 @@ impl Config {
     }
 }
 
-/// Strip serde_json's " at line L column C" (the path says where).
-fn strip_position(msg: &str) -> String {
-    match msg.rfind(" at line ") {
-        Some(i) => msg[..i].to_string(),
-        None => msg.to_string(),
+/// serde_json's message. A data error loses its " at line L column C"
+/// (the path says where); malformed JSON keeps it (the path cannot).
+fn json_rule(e: &serde_json::Error) -> String {
+    let msg = e.to_string();
+    if e.is_data() {
+        if let Some(i) = msg.rfind(" at line ") {
+            return msg[..i].to_string();
+        }
     }
+    msg
+}
+
+/// The number serde_json could not hold (e.g. `1e999`), as written; empty
+/// for every other error.
+fn number_token(text: &str, e: &serde_json::Error) -> String {
+    if !e.to_string().starts_with("number out of range") {
+        return String::new();
+    }
+    let Some(line) = text.lines().nth(e.line().saturating_sub(1)) else {
+        return String::new();
+    };
+    let is_num = |b: u8| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-');
+    let bytes = line.as_bytes();
+    let mut end = e.column().min(bytes.len());
+    while end < bytes.len() && is_num(bytes[end]) {
+        end += 1;
+    }
+    let mut start = end;
+    while start > 0 && is_num(bytes[start - 1]) {
+        start -= 1;
+    }
+    line[start..end].to_string()
 }
 
 #[derive(Default)]

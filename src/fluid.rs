@@ -358,7 +358,39 @@ pub fn gtilde(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: f64) -> Mat<
     Mat::from_fn(n, nm, |i, m| rows[i][m])
 }
 
-/// Convenience: is element `i` of `mesh` on the wetted bottom?
-pub fn is_interface(mesh: &Mesh, i: usize) -> bool {
-    mesh.elements[i].kind == ElementKind::Interface
+/// Growth rate σ (1/s) of the fastest-growing free-surface mode with the
+/// beam held fixed (D11): the largest Re s over the eigenvalues λ of
+/// `Φ̈_F = −K_F Φ_F` (from `G Φ̈ + H Φ = 0` with Φ on the structure
+/// eliminated), s = √(−λ). Physical modes have λ ≈ g k > 0 and σ = 0; a
+/// truncated surface with an unsuitable kernel length has λ < 0.
+pub fn free_surface_growth_rate(mesh: &Mesh, gravity: f64, r0: f64) -> f64 {
+    let nf = mesh.free_per_side;
+    let layers = MirrorLayers::new(mesh, r0);
+    let block = |single: &Mat<f64>, double: &Mat<f64>| -> f64 {
+        let m = single.nrows();
+        let a = Mat::from_fn(m, m, |i, j| if j < nf { single[(i, j)] / gravity } else { double[(i, j)] });
+        let h_free = Mat::from_fn(m, nf, |i, j| double[(i, j)]);
+        let Some(lu) = Lu::new(a) else {
+            return f64::INFINITY;
+        };
+        let x = lu.solve(h_free.as_ref());
+        let k = Mat::from_fn(nf, nf, |i, j| x[(i, j)]);
+        let Ok(lambda) = k.eigenvalues() else {
+            return f64::INFINITY;
+        };
+        lambda
+            .iter()
+            .map(|l| {
+                // Re √(−λ), principal branch.
+                let (re, im) = (-l.re, -l.im);
+                let r = re.hypot(im);
+                (0.5 * (r + re)).max(0.0).sqrt()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (s, a) = rayon::join(
+        || block(&layers.single_sym, &layers.double_sym),
+        || block(&layers.single_anti, &layers.double_anti),
+    );
+    s.max(a)
 }

@@ -176,7 +176,14 @@ impl Model {
         let nl = st.n_landing();
         let mut g = DVector::zeros(n);
         st.gear_row(x_contact, &mut g);
-        let k = DMatrix::from_diagonal(&st.stiffness) + &g * g.transpose() * st.spring;
+        let mut k = DMatrix::from_diagonal(&st.stiffness) + &g * g.transpose() * st.spring;
+        // The landing beam's pitch has no stiffness (the gear acts at its
+        // centre) and no load: hold it at zero.
+        for i in 0..n {
+            if k[(i, i)] == 0.0 {
+                k[(i, i)] = 1.0;
+            }
+        }
         let mut r = DVector::zeros(n);
         r.rows_mut(0, nl).copy_from(&st.constant_load_landing);
         r.rows_mut(nl, n - nl).copy_from(&st.constant_load_floating);
