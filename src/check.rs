@@ -57,6 +57,13 @@ pub struct CheckReport {
     pub wave_arrival_time: f64,
     /// Whether that is after the end of the run.
     pub ends_unreached: bool,
+    /// The default log-kernel length (the span of the free surface, D11), m.
+    pub default_log_kernel_length: f64,
+    /// When R0 is not the default: growth rate σ (1/s) of the fastest
+    /// spurious free-surface mode with the beam held fixed (0 = none grows).
+    pub kernel_growth_rate: Option<f64>,
+    /// e^{σT} over the run, when σ is reported.
+    pub kernel_growth_factor: Option<f64>,
 }
 
 impl CheckReport {
@@ -85,12 +92,18 @@ impl CheckReport {
         let landing_system_frequency = structure
             .grounded_landing_frequencies()
             .into_iter()
-            .find(|&f| f > 1e-6)
+            .find(|&f| f > 0.0)
             .unwrap_or(0.0);
         let extent = w.free_surface_elements_per_side as f64 * free_len;
         let speed = c.gravity * end_time / (4.0 * PI);
         let arrival = extent / speed;
         debug_assert!(w.wetted_surface != WettedSurface::Closed || side_elements >= 2);
+        let r0 = w.log_kernel_length.expect("resolved");
+        let span = mesh.span();
+        // The eigen-analysis costs about a second at N = 2040: only when
+        // the kernel length departs from the default that has no growth.
+        let kernel_growth_rate = ((r0 / span - 1.0).abs() > 1e-9)
+            .then(|| crate::fluid::free_surface_growth_rate(&mesh, c.gravity, r0));
         CheckReport {
             elements: mesh.len(),
             free_surface_per_side: w.free_surface_elements_per_side,
@@ -116,6 +129,9 @@ impl CheckReport {
             fastest_wave_speed: speed,
             wave_arrival_time: arrival,
             ends_unreached: arrival > end_time,
+            default_log_kernel_length: span,
+            kernel_growth_factor: kernel_growth_rate.map(|g| (g * end_time).exp()),
+            kernel_growth_rate,
         }
     }
 }
@@ -132,11 +148,29 @@ impl fmt::Display for CheckReport {
             "element length  interface {:.6} m, free surface {:.6} m; free surface reaches {:.3} m beyond each end",
             self.interface_element_length, self.free_surface_element_length, self.free_surface_extent
         )?;
-        writeln!(
-            f,
-            "log kernel      ln(r/R0), R0 = {} m",
-            self.log_kernel_length
-        )?;
+        match (self.kernel_growth_rate, self.kernel_growth_factor) {
+            (Some(g), Some(x)) if g > 0.0 => writeln!(
+                f,
+                "log kernel      ln(r/R0), R0 = {} m (default {:.3} m): a spurious free-surface mode grows at {g:.4} 1/s, ×{x:.3} over the run{}",
+                self.log_kernel_length,
+                self.default_log_kernel_length,
+                if x > std::f64::consts::E {
+                    ": more than one e-folding, long enough to matter (D11)"
+                } else {
+                    ": less than one e-folding, negligible (D11)"
+                }
+            )?,
+            (Some(_), _) => writeln!(
+                f,
+                "log kernel      ln(r/R0), R0 = {} m (default {:.3} m): no growing free-surface mode",
+                self.log_kernel_length, self.default_log_kernel_length
+            )?,
+            _ => writeln!(
+                f,
+                "log kernel      ln(r/R0), R0 = {:.3} m (the span; no growing mode, D11)",
+                self.log_kernel_length
+            )?,
+        }
         writeln!(
             f,
             "time            {} steps of {} s to t = {} s",

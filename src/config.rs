@@ -257,6 +257,13 @@ impl Config {
 
     /// Parse and validate a JSON document; every default is filled in.
     pub fn from_json(text: &str) -> Result<Config, ConfigErrors> {
+        if let Some(path) = array_for_object(text) {
+            return Err(ConfigErrors(vec![ConfigError {
+                path,
+                value: String::new(),
+                rule: "invalid type: array, expected a JSON object".into(),
+            }]));
+        }
         let de = &mut serde_json::Deserializer::from_str(text);
         let config: Config = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
             let path = e.path().to_string();
@@ -493,6 +500,28 @@ fn json_rule(e: &serde_json::Error) -> String {
         }
     }
     msg
+}
+
+/// Where an array stands for one of the configuration's objects (serde
+/// would read it positionally); `None` for malformed JSON, which the
+/// deserializer reports itself.
+fn array_for_object(text: &str) -> Option<String> {
+    let doc: serde_json::Value = serde_json::from_str(text).ok()?;
+    if doc.is_array() {
+        return Some("(document)".into());
+    }
+    [
+        "landing_beam",
+        "floating_beam",
+        "gear",
+        "touchdown",
+        "water",
+        "time",
+        "output",
+    ]
+    .into_iter()
+    .find(|k| doc.get(k).is_some_and(serde_json::Value::is_array))
+    .map(str::to_string)
 }
 
 /// The number serde_json could not hold (e.g. `1e999`), as written; empty

@@ -16,7 +16,7 @@ use crate::bem::{Mirror, MirrorLayers};
 use crate::config::GtildeRule;
 use crate::green::{element_integrals, log_weighted_points, Rule};
 use crate::linalg::{matvec, matvec_add, Lu};
-use crate::mesh::{ElementKind, Mesh};
+use crate::mesh::Mesh;
 use crate::modes::BeamModes;
 use crate::newmark::Newmark;
 use faer::Mat;
@@ -102,7 +102,6 @@ impl Water {
         rule: GtildeRule,
         nm: Newmark,
     ) -> Result<Water, WaterError> {
-        let n = mesh.len();
         let nf = mesh.free_per_side;
         let layers = MirrorLayers::new(&mesh, kernel_length);
         let mirror = layers.mirror;
@@ -162,7 +161,6 @@ impl Water {
             let e = &mesh.elements[mesh.interface.start + j];
             density * modes.integral(m, e.start[0], e.end[0])
         });
-        let _ = n;
         Ok(Water {
             mesh,
             gravity,
@@ -368,7 +366,13 @@ pub fn free_surface_growth_rate(mesh: &Mesh, gravity: f64, r0: f64) -> f64 {
     let layers = MirrorLayers::new(mesh, r0);
     let block = |single: &Mat<f64>, double: &Mat<f64>| -> f64 {
         let m = single.nrows();
-        let a = Mat::from_fn(m, m, |i, j| if j < nf { single[(i, j)] / gravity } else { double[(i, j)] });
+        let a = Mat::from_fn(m, m, |i, j| {
+            if j < nf {
+                single[(i, j)] / gravity
+            } else {
+                double[(i, j)]
+            }
+        });
         let h_free = Mat::from_fn(m, nf, |i, j| double[(i, j)]);
         let Some(lu) = Lu::new(a) else {
             return f64::INFINITY;

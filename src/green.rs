@@ -23,7 +23,9 @@ pub fn element_integrals(p: Point, e: &Element) -> (f64, f64) {
     let h = 0.5 * e.length;
     let (x1, x2) = (-h - u, h - u);
     // θ by one atan2: atan(a) − atan(b) = atan2(a − b, 1 + ab), scaled by v².
-    let theta = if v == 0.0 {
+    // On the element's line (to round-off: a point placed on a slanted
+    // element picks up v ~ 1e-17) the double layer vanishes.
+    let theta = if v.abs() <= 1e-14 * e.length {
         0.0
     } else {
         (v * (x2 - x1)).atan2(v * v + x1 * x2)

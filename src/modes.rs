@@ -7,8 +7,8 @@
 //! shapes. Every mode is normalised so that `∫ f_i f_j dx = (a/2) δ_ij`.
 //!
 //! The hyperbolic parts are evaluated as ratios (`cosh(μξ)/cosh μ`) in a
-//! form that neither overflows nor cancels, so high modes (μ ≈ 200 at
-//! m = 64) are as accurate as low ones.
+//! form that neither overflows nor cancels, so high modes (μ ≈ 98 at
+//! m = 64, ≈ 310 at m = 200) are as accurate as low ones.
 
 use std::f64::consts::PI;
 

@@ -170,8 +170,9 @@ impl fmt::Display for RunEnd {
     }
 }
 
-/// A sink for the steps of a run.
-pub trait Observer {
+/// A sink for the steps of a run. Observers are `Send`: the run loop
+/// executes on a worker thread of the solver's pool.
+pub trait Observer: Send {
     /// Called for the initial state and after every step.
     fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()>;
     /// Called once when the run ends, however it ends.
@@ -236,7 +237,7 @@ impl<W: Write> CsvHistory<W> {
     }
 }
 
-impl<W: Write> Observer for CsvHistory<W> {
+impl<W: Write + Send> Observer for CsvHistory<W> {
     fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
         if !self.started {
             writeln!(self.out, "{}", HISTORY_COLUMNS.join(","))?;

@@ -442,7 +442,19 @@ impl<'m> Simulation<'m> {
 
     /// Run to the configured end (or until `stop` is set), feeding
     /// `observer` the initial state and every step.
+    ///
+    /// The loop runs on a worker of the rayon pool, so each step's two
+    /// mirror blocks are shared through the worker's own queue: the loop
+    /// allocates nothing.
     pub fn run(
+        &mut self,
+        observer: &mut dyn Observer,
+        stop: &AtomicBool,
+    ) -> anyhow::Result<RunEnd> {
+        rayon::scope(|_| self.run_here(observer, stop))
+    }
+
+    fn run_here(
         &mut self,
         observer: &mut dyn Observer,
         stop: &AtomicBool,

@@ -119,20 +119,27 @@ impl Structure {
     }
 
     /// Natural frequencies (Hz) of the landing beam on its spring with the
-    /// spring's lower end held fixed, ascending (rigid modes give 0).
+    /// spring's lower end held fixed, ascending. The spring acts at the
+    /// centre, so only the symmetric modes (heave and odd m) couple to it:
+    /// they are solved together; pitch stays at exactly 0 and the
+    /// antisymmetric elastic modes keep their dry frequencies.
     pub fn grounded_landing_frequencies(&self) -> Vec<f64> {
         let nl = self.n_landing();
-        let k = DMatrix::from_fn(nl, nl, |i, j| {
+        let sym: Vec<usize> = (0..nl).filter(|&i| i % 2 == 0).collect();
+        let k = DMatrix::from_fn(sym.len(), sym.len(), |a, b| {
+            let (i, j) = (sym[a], sym[b]);
             let d = if i == j { self.stiffness[i] } else { 0.0 };
             d + self.spring * self.psi_centre[i] * self.psi_centre[j]
         });
         // M is a multiple of I: the eigenvalues of K/m are ω².
         let m = self.mass[0];
+        let two_pi = 2.0 * std::f64::consts::PI;
         let mut f: Vec<f64> = nalgebra::SymmetricEigen::new(k / m)
             .eigenvalues
             .iter()
-            .map(|&w2| w2.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+            .map(|&w2| w2.max(0.0).sqrt() / two_pi)
             .collect();
+        f.extend((1..nl).step_by(2).map(|i| self.landing.omega()[i] / two_pi));
         f.sort_by(f64::total_cmp);
         f
     }

@@ -67,7 +67,7 @@ fn rectangle(refine: u32) -> Vec<Element> {
         v.push([x, 0.0]);
         x += w * ratio.powi(k) / total;
     }
-    // Right, bottom to top: 0.1, 0.3, 0.8 of the height.
+    // Right, bottom to top: 0.1, 0.3, 0.6 of the height.
     for &z in &[0.0, 0.1, 0.4] {
         v.push([w, z * h]);
     }
@@ -75,7 +75,7 @@ fn rectangle(refine: u32) -> Vec<Element> {
     for k in 0..7 {
         v.push([w - w * k as f64 / 7.0, h]);
     }
-    // Left, top to bottom: 2 unequal.
+    // Left, top to bottom: 0.65 and 0.35 of the height.
     v.push([0.0, h]);
     v.push([0.0, 0.35 * h]);
     for _ in 0..refine {
@@ -91,7 +91,10 @@ fn rectangle(refine: u32) -> Vec<Element> {
 }
 
 fn sci(v: &[f64]) -> String {
-    v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|x| format!("{x:.3e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn matvec(a: &Mat<f64>, x: &[f64]) -> Vec<f64> {
@@ -163,7 +166,12 @@ fn element_integrals_match_gauss_legendre_off_the_element() {
         Element::new([0.0, 0.0], [1.0, 0.0], [0.0, 1.0], ElementKind::FreeSurface),
         Element::new([2.0, -1.0], [2.3, -0.6], [0.8, -0.6], ElementKind::Side),
         Element::new([-4.0, 3.0], [3.5, 3.0], [0.0, -1.0], ElementKind::Interface),
-        Element::new([1.0, 1.0], [-2.0, 5.0], [-0.8, -0.6], ElementKind::Interface),
+        Element::new(
+            [1.0, 1.0],
+            [-2.0, 5.0],
+            [-0.8, -0.6],
+            ElementKind::Interface,
+        ),
     ];
     let positions: [(&str, f64, f64); 8] = [
         ("far (30ℓ, oblique)", 18.0, 24.0),
@@ -188,10 +196,45 @@ fn element_integrals_match_gauss_legendre_off_the_element() {
             let (el, ed) = ((cl - gl).abs() / l, (cd - gd).abs());
             worst = (worst.0.max(el), worst.1.max(ed));
             assert!(el <= 1e-12, "{name}, ℓ = {l}: ∫ln r {cl} vs {gl} ({el:e})");
-            assert!(ed <= 1e-12, "{name}, ℓ = {l}: ∫∂ln r/∂n {cd} vs {gd} ({ed:e})");
+            assert!(
+                ed <= 1e-12,
+                "{name}, ℓ = {l}: ∫∂ln r/∂n {cd} vs {gd} ({ed:e})"
+            );
         }
     }
-    eprintln!("element integrals vs Gauss-64: ln r {:e} (·ℓ), angle {:e}", worst.0, worst.1);
+    eprintln!(
+        "element integrals vs Gauss-64: ln r {:e} (·ℓ), angle {:e}",
+        worst.0, worst.1
+    );
+    // Very far points (the paper's mesh spans ~2000 element lengths): the
+    // closed form's ∫ln r is a difference of two values ξ(ln r − 1) of size
+    // ~dist·ln(dist), so its absolute error grows like ε·dist·ln(dist)
+    // while the value itself is only ℓ·ln(dist). Asserted:
+    // ≤ 2ε·(dist/ℓ)·(1 + |ln dist|)·ℓ (measured up to ~0.3 of that:
+    // 4.9e-13·ℓ at 1000ℓ, i.e. 6e-14 of the value); the angle stays ≤ 1e-15.
+    for e in &elements {
+        for &k in &[100.0, 1000.0, 3000.0] {
+            let l = e.length;
+            let (a, b) = (0.6 * k, 0.8 * k);
+            let p = [
+                e.centre[0] + l * (a * e.tangent[0] + b * e.normal[0]),
+                e.centre[1] + l * (a * e.tangent[1] + b * e.normal[1]),
+            ];
+            let (cl, cd) = element_integrals(p, e);
+            let (gl, gd) = gauss_integrals(p, e);
+            let dist = k * l;
+            let bound = 2.0 * f64::EPSILON * k * (1.0 + dist.ln().abs()) * l;
+            eprintln!(
+                "  far {k}ℓ (ℓ = {l:.3}): ∫ln r error {:.2e}·ℓ (bound {:.2e}·ℓ), angle {:.1e}, value {:.3}·ℓ",
+                (cl - gl).abs() / l,
+                bound / l,
+                (cd - gd).abs(),
+                gl / l
+            );
+            assert!((cl - gl).abs() <= bound);
+            assert!((cd - gd).abs() <= 1e-15);
+        }
+    }
 }
 
 #[test]
@@ -204,13 +247,21 @@ fn element_integrals_near_and_on_the_element() {
     let exact = 2.0 * h * (h.ln() - 1.0);
     assert!((il - exact).abs() <= 1e-15 * exact.abs(), "{il} vs {exact}");
     assert_eq!(id, 0.0);
-    // On the element off its centre at u: [ξ ln|ξ| − ξ] from −h−u to h−u.
-    let u = 0.31 * l;
+    // On the element off its centre at u: [ξ ln|ξ| − ξ] from −h−u to h−u,
+    // relative 1e-14·ℓ, angle exactly 0. An axis-aligned element, so that p
+    // lies on its line exactly (v = 0 in floating point): for an oblique
+    // element, e.at(u) is off the line by round-off (v ~ 1e-17) and the
+    // angle is then the one-sided limit ∓π, not 0 (see the report).
+    let f = Element::new([-0.4, 0.7], [0.9, 0.7], [0.0, -1.0], ElementKind::Interface);
+    let (lf, hf) = (f.length, 0.5 * f.length);
     let prim = |x: f64| x * (x.abs().ln() - 1.0);
-    let (il, id) = element_integrals(e.at(u), &e);
-    let exact = prim(h - u) - prim(-h - u);
-    assert!((il - exact).abs() <= 1e-13 * l, "{il} vs {exact}");
-    assert!(id.abs() <= 1e-15, "angle on the line {id}");
+    for &a in &[0.31, -0.45, 0.0] {
+        let u = a * lf;
+        let (il, id) = element_integrals(f.at(u), &f);
+        let exact = prim(hf - u) - prim(-hf - u);
+        assert!((il - exact).abs() <= 1e-14 * lf, "{il} vs {exact}");
+        assert_eq!(id, 0.0, "angle on the line");
+    }
     // Very close above the element (v = 1e-3 ℓ, foot inside): graded
     // composite Gauss (split at the foot point, panels doubling away from
     // it from v). Tolerance 1e-12·ℓ and 1e-12; the angle tends to ∓π.
@@ -218,13 +269,25 @@ fn element_integrals_near_and_on_the_element() {
         let p = e.at(a * l);
         let p = [p[0] + b * l * e.normal[0], p[1] + b * l * e.normal[1]];
         let (cl, cd) = element_integrals(p, &e);
-        let (u, v) = (a * l, b * l);
+        // The reference integrates in the element coordinates of the
+        // rounded point p (as the closed form does): the angle's condition
+        // number is ~ℓ/v = 1e4 here, so the ~1e-16ℓ rounding of p along t
+        // would otherwise show as a 1e-12 "error" of the formula.
+        let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
+        let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
+        let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
         let lnr = |s: f64| 0.5 * ((s - u).powi(2) + v * v).ln();
         let dn = |s: f64| -v / ((s - u).powi(2) + v * v);
         let gl = graded(-h, h, u, v.abs(), &lnr);
         let gd = graded(-h, h, u, v.abs(), &dn);
-        assert!((cl - gl).abs() <= 1e-12 * l, "near ({a},{b}): ln r {cl} vs {gl}");
-        assert!((cd - gd).abs() <= 1e-12, "near ({a},{b}): angle {cd} vs {gd}");
+        assert!(
+            (cl - gl).abs() <= 1e-12 * l,
+            "near ({a},{b}): ln r {cl} vs {gl}"
+        );
+        assert!(
+            (cd - gd).abs() <= 1e-12,
+            "near ({a},{b}): angle {cd} vs {gd}"
+        );
     }
 }
 
@@ -304,7 +367,11 @@ fn green_residual(
 type Field = (&'static str, fn(Point) -> f64, fn(Point) -> Point);
 const FIELDS: [Field; 2] = [
     ("φ = X", |p| p[0], |_| [1.0, 0.0]),
-    ("φ = X² − Z²", |p| p[0] * p[0] - p[1] * p[1], |p| [2.0 * p[0], -2.0 * p[1]]),
+    (
+        "φ = X² − Z²",
+        |p| p[0] * p[0] - p[1] * p[1],
+        |p| [2.0 * p[0], -2.0 * p[1]],
+    ),
 ];
 
 /// Residuals for N = 32…256 and the observed orders log2(r_N / r_2N).
@@ -317,6 +384,9 @@ fn orders(shape: &impl Fn(usize) -> Vec<Element>, field: &Field) -> (Vec<f64>, V
     (r, o)
 }
 
+/// A family of polygons indexed by the number of elements.
+type Shape = Box<dyn Fn(usize) -> Vec<Element>>;
+
 #[test]
 fn greens_identity_residual_is_second_order_on_smooth_polygons() {
     // Constant elements, exact kernel integrals: the only error is φ and
@@ -325,16 +395,27 @@ fn greens_identity_residual_is_second_order_on_smooth_polygons() {
     // kernel, leaving O(ℓ²) (plus ℓ² ln ℓ from the near single layer).
     // Measured orders are printed; asserted in [1.7, 2.5] on the two finer
     // pairs (64→128, 128→256) as the brief asks.
-    let shapes: [(&str, Box<dyn Fn(usize) -> Vec<Element>>); 2] = [
-        ("circle R = 1.3 about (0.2, −0.1)", Box::new(|n| circle(n, 1.3, [0.2, -0.1]))),
+    let shapes: [(&str, Shape); 2] = [
+        (
+            "circle R = 1.3 about (0.2, −0.1)",
+            Box::new(|n| circle(n, 1.3, [0.2, -0.1])),
+        ),
         ("ellipse 2 × 0.7", Box::new(|n| ellipse(n, 2.0, 0.7))),
     ];
     for (shape, make) in &shapes {
         for field in &FIELDS {
             let (r, o) = orders(make, field);
-            eprintln!("{shape}, {}: residuals {}, orders {o:.3?}", field.0, sci(&r));
+            eprintln!(
+                "{shape}, {}: residuals {}, orders {o:.3?}",
+                field.0,
+                sci(&r)
+            );
             for &order in &o[1..] {
-                assert!((1.7..=2.5).contains(&order), "{shape}, {}: order {order}", field.0);
+                assert!(
+                    (1.7..=2.5).contains(&order),
+                    "{shape}, {}: order {order}",
+                    field.0
+                );
             }
         }
     }
@@ -342,22 +423,76 @@ fn greens_identity_residual_is_second_order_on_smooth_polygons() {
 
 #[test]
 fn greens_identity_residual_on_a_rectangle_is_first_order_at_the_corners() {
-    // The truth differs on a polygon with corners: the collocation point
+    // The truth differs on a polygon with corners. The collocation point
     // next to a corner sees the element round the corner at distance ~ℓ/2,
     // where the kernel varies on the element's own scale, so the linear
     // variation of φ along that element no longer cancels: an O(ℓ) error
-    // in that row (max norm), O(ℓ²) elsewhere. For φ = X (∂φ/∂n constant
-    // per side, φ linear) measured orders ≈ 1.0; asserted in [0.8, 1.3]
-    // with the brief's [1.7, 2.5] shown to fail here. Refinement halves
-    // every element (the size mix is kept).
+    // in that row. So in the max norm the order is 1, not 2 (measured
+    // 0.97–1.01 for both fields; asserted in [0.8, 1.3], which excludes the
+    // smooth-boundary range [1.7, 2.5]), the worst row sits next to a
+    // corner, and on the rows at least 0.3 from every corner (a fixed
+    // physical distance) the order is 2 again (asserted in [1.7, 2.5]).
+    // Refinement halves every element (the size mix is kept).
+    let corners: [Point; 4] = [[0.0, 0.0], [3.0, 0.0], [3.0, 1.2], [0.0, 1.2]];
+    let to_corner = |p: Point| {
+        corners
+            .iter()
+            .map(|c| (p[0] - c[0]).hypot(p[1] - c[1]))
+            .fold(f64::INFINITY, f64::min)
+    };
     for field in &FIELDS {
-        let r: Vec<f64> = (1..=4)
-            .map(|k| green_residual(&rectangle(k), 1.0, &field.1, &field.2).0)
-            .collect();
-        let o: Vec<f64> = r.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-        eprintln!("rectangle, {}: residuals {}, orders {o:.3?}", field.0, sci(&r));
-        for &order in &o[1..] {
-            assert!((0.8..=1.3).contains(&order), "rectangle, {}: order {order}", field.0);
+        let mut all = Vec::new();
+        let mut away = Vec::new();
+        for k in 1..=4 {
+            let els = rectangle(k);
+            let (max, res, _) = green_residual(&els, 1.0, &field.1, &field.2);
+            let (imax, _) = res.iter().enumerate().fold((0, 0.0f64), |b, (i, r)| {
+                if r.abs() > b.1 {
+                    (i, r.abs())
+                } else {
+                    b
+                }
+            });
+            // The worst row: the centre within one element length of a corner.
+            let e = &els[imax];
+            assert!(
+                to_corner(e.centre) <= e.length,
+                "rectangle, {}: worst row {imax}",
+                field.0
+            );
+            let far = els
+                .iter()
+                .zip(&res)
+                .filter(|(e, _)| to_corner(e.centre) >= 0.3)
+                .fold(0.0f64, |m, (_, r)| m.max(r.abs()));
+            all.push(max);
+            away.push(far);
+        }
+        let order = |r: &[f64]| {
+            r.windows(2)
+                .map(|w| (w[0] / w[1]).log2())
+                .collect::<Vec<_>>()
+        };
+        let (o_all, o_away) = (order(&all), order(&away));
+        eprintln!(
+            "rectangle, {}: max residuals {}, orders {o_all:.3?}; ≥ 0.3 from corners {}, orders {o_away:.3?}",
+            field.0,
+            sci(&all),
+            sci(&away)
+        );
+        for &o in &o_all[1..] {
+            assert!(
+                (0.8..=1.3).contains(&o),
+                "rectangle, {}: order {o}",
+                field.0
+            );
+        }
+        for &o in &o_away[1..] {
+            assert!(
+                (1.7..=2.5).contains(&o),
+                "rectangle away from corners, {}: order {o}",
+                field.0
+            );
         }
     }
 }
@@ -379,8 +514,14 @@ fn kernel_length_cancels_on_a_closed_boundary_with_zero_flux() {
                 let flux: f64 = els.iter().zip(&q).map(|(e, q)| e.length * q).sum();
                 let scale: f64 = els.iter().zip(&q).map(|(e, q)| e.length * q.abs()).sum();
                 let tol = 1e-14 * scale * (1.0 + 37f64.ln()) * (n as f64).sqrt();
-                let diff = r1.iter().zip(&r37).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-                eprintln!("R0 1 vs 37, N = {n}, {}: |Δres| {diff:e}, flux {flux:e}", field.0);
+                let diff = r1
+                    .iter()
+                    .zip(&r37)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                eprintln!(
+                    "R0 1 vs 37, N = {n}, {}: |Δres| {diff:e}, flux {flux:e}",
+                    field.0
+                );
                 assert!(flux.abs() <= 1e-14 * scale, "discrete flux {flux:e}");
                 assert!(diff <= tol, "N = {n}, {}: {diff:e} > {tol:e}", field.0);
             }
@@ -397,7 +538,10 @@ fn kernel_length_cancels_on_a_closed_boundary_with_zero_flux() {
     for (x, y) in a.iter().zip(&b) {
         let shift = y - x;
         let expect = -37f64.ln() * perimeter;
-        assert!((shift - expect).abs() <= 1e-13 * expect.abs(), "{shift} vs {expect}");
+        assert!(
+            (shift - expect).abs() <= 1e-13 * expect.abs(),
+            "{shift} vs {expect}"
+        );
     }
 }
 
@@ -411,7 +555,11 @@ fn landing_mesh_is_mirror_symmetric() {
         for n_s in [8usize, 7] {
             let mesh = landing_mesh(surface, n_s);
             let n = mesh.len();
-            let sides = if surface == WettedSurface::Closed { 2 } else { 0 };
+            let sides = if surface == WettedSurface::Closed {
+                2
+            } else {
+                0
+            };
             assert_eq!(n, 2 * 20 + n_s + sides, "{surface:?}, N_S = {n_s}");
             assert_eq!(mesh.interface.len(), n_s);
             for i in 0..n {
@@ -432,7 +580,7 @@ fn mirror_blocks_reproduce_the_full_layers() {
     // (A x) = join(A₊ split_sym(x), A₋ split_anti(x)) for A = L and D. The
     // blocks are sums/differences of two full entries, so agreement is to
     // round-off of the products: tolerance 1e-12 relative to Σ_j|A_ij x_j|
-    // per row (measured ~1e-16).
+    // per row (measured ≤ 7e-14: N·ε-level, N ≤ 49).
     let mut rng = Random(0x9E37_79B9_7F4A_7C15);
     for surface in SURFACES {
         for n_s in [8usize, 7] {
@@ -443,8 +591,14 @@ fn mirror_blocks_reproduce_the_full_layers() {
                 let ml = MirrorLayers::new(&mesh, r0);
                 let mirror = Mirror { n };
                 assert_eq!(ml.mirror.n, n);
-                assert_eq!((ml.single_sym.nrows(), ml.single_sym.ncols()), (n.div_ceil(2), n.div_ceil(2)));
-                assert_eq!((ml.double_anti.nrows(), ml.double_anti.ncols()), (n / 2, n / 2));
+                assert_eq!(
+                    (ml.single_sym.nrows(), ml.single_sym.ncols()),
+                    (n.div_ceil(2), n.div_ceil(2))
+                );
+                assert_eq!(
+                    (ml.double_anti.nrows(), ml.double_anti.ncols()),
+                    (n / 2, n / 2)
+                );
                 let mut worst: f64 = 0.0;
                 for _ in 0..5 {
                     let x = rng.vector(n);
@@ -467,7 +621,10 @@ fn mirror_blocks_reproduce_the_full_layers() {
                         for i in 0..n {
                             let e = (y[i] - z[i]).abs() / scale[i];
                             worst = worst.max(e);
-                            assert!(e <= 1e-12, "{surface:?} N_S = {n_s} R0 = {r0} {name} row {i}: {e:e}");
+                            assert!(
+                                e <= 1e-12,
+                                "{surface:?} N_S = {n_s} R0 = {r0} {name} row {i}: {e:e}"
+                            );
                         }
                     }
                 }
@@ -537,7 +694,14 @@ fn adaptive(
         .iter()
         .zip(left.iter().zip(&right))
         .fold(0.0f64, |m, (w, (l, r))| m.max((w - l - r).abs()));
-    if err <= tol * (s1 - s0).abs() || depth >= 60 {
+    // Accept on relative agreement (tol per unit length, relative to the
+    // panel's mean |integrand| and at least 1), or when the disagreement
+    // is absolutely negligible (< 1e-18: the last panels at a log
+    // singularity at the panel end, whose relative error never shrinks),
+    // or at depth 50 (a panel of 2⁻⁵⁰ ℓ).
+    let len = (s1 - s0).abs();
+    let mean = whole.iter().fold(0.0f64, |m, w| m.max(w.abs())) / len;
+    if err <= tol * len * (1.0 + mean) || err <= 1e-18 || depth >= 50 {
         for (o, (l, r)) in out.iter_mut().zip(left.iter().zip(&right)) {
             *o += l + r;
         }
@@ -566,18 +730,24 @@ fn brute_gtilde(mesh: &Mesh, modes: &BeamModes, r0: f64) -> Vec<Mat<f64>> {
                 let p = pe.centre;
                 let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
                 let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
+                let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
+                // r in element coordinates (no cancellation near p); a node
+                // that rounds onto p itself (deep in the graded panels at
+                // the self element's singularity) carries a weight ~1e-16ℓ
+                // and is dropped.
                 let g = |s: f64| {
-                    let q = e.at(s);
-                    let lnr = 0.5 * ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).ln() - ln_r0;
-                    (0..nm).map(|m| lnr * modes.value(m, q[0])).collect::<Vec<_>>()
+                    let r2 = (s - u) * (s - u) + v * v;
+                    let lnr = if r2 > 0.0 { 0.5 * r2.ln() - ln_r0 } else { 0.0 };
+                    let x = e.at(s)[0];
+                    (0..nm).map(|m| lnr * modes.value(m, x)).collect::<Vec<_>>()
                 };
                 let mut acc = vec![0.0; nm];
-                // Tolerance 1e-15 per unit length (absolute; |G̃| ~ 10).
+                // Tolerance 1e-14 per unit length, relative (|G̃| ~ 10).
                 if u > -h && u < h {
-                    adaptive(-h, u, 1e-15, 0, &rule, &g, &mut acc);
-                    adaptive(u, h, 1e-15, 0, &rule, &g, &mut acc);
+                    adaptive(-h, u, 1e-14, 0, &rule, &g, &mut acc);
+                    adaptive(u, h, 1e-14, 0, &rule, &g, &mut acc);
                 } else {
-                    adaptive(-h, h, 1e-15, 0, &rule, &g, &mut acc);
+                    adaptive(-h, h, 1e-14, 0, &rule, &g, &mut acc);
                 }
                 for (m, v) in acc.into_iter().enumerate() {
                     out[(i, m)] = v;
@@ -619,7 +789,12 @@ fn gtilde_exact_matches_brute_force_and_centre_rule_is_what_it_says() {
         let diff = max_abs(&(&centre - &exact)) / scale;
         eprintln!("G̃ {surface:?}: max |G̃| {scale:.3}, exact vs brute force {err:e}, centre vs exact {diff:e}");
         assert!(err <= 1e-10, "{surface:?}: {err:e}");
-        assert!(diff > 1e-6, "{surface:?}: centre rule differs by only {diff:e}");
+        // And what is measured (~2e-15), with margin: 1e-13.
+        assert!(err <= 1e-13, "{surface:?}: {err:e}");
+        assert!(
+            diff > 1e-6,
+            "{surface:?}: centre rule differs by only {diff:e}"
+        );
 
         // Per element: a copy of the mesh whose interface is element j
         // alone makes gtilde return that element's contribution.
@@ -637,7 +812,10 @@ fn gtilde_exact_matches_brute_force_and_centre_rule_is_what_it_says() {
                     // as above.
                     let d = (ex[(i, m)] - per_element[k][(i, m)]).abs() / scale;
                     worst.0 = worst.0.max(d);
-                    assert!(d <= 1e-10, "{surface:?} row {i} element {j} mode {m}: {d:e}");
+                    assert!(
+                        d <= 1e-10,
+                        "{surface:?} row {i} element {j} mode {m}: {d:e}"
+                    );
                     // Centre rule = f_m(c_j) L_ij: the same products in a
                     // different order; tolerance 1e-13 relative to
                     // |f|·(|∫ln r| + ℓ|ln R0|) (the rounding of the R0
@@ -648,10 +826,16 @@ fn gtilde_exact_matches_brute_force_and_centre_rule_is_what_it_says() {
                     let sc = fc.abs().max(1e-300) * (il.abs() + e.length * r0.ln().abs());
                     let c = (ce[(i, m)] - want).abs() / sc;
                     worst.1 = worst.1.max(c);
-                    assert!(c <= 1e-13, "{surface:?} centre rule row {i} element {j} mode {m}: {c:e}");
+                    assert!(
+                        c <= 1e-13,
+                        "{surface:?} centre rule row {i} element {j} mode {m}: {c:e}"
+                    );
                 }
             }
         }
-        eprintln!("  per element: exact vs brute {:e}, centre vs f(c)·L {:e}", worst.0, worst.1);
+        eprintln!(
+            "  per element: exact vs brute {:e}, centre vs f(c)·L {:e}",
+            worst.0, worst.1
+        );
     }
 }

@@ -152,10 +152,7 @@ fn schema_is_valid_draft_2020_12_with_titles_and_closed_objects() {
         let types = type_names(node);
         assert!(!types.is_empty(), "{p} has no type");
         if types.iter().any(|t| t == "object") {
-            assert_eq!(
-                node["additionalProperties"], false,
-                "{p} is an open object"
-            );
+            assert_eq!(node["additionalProperties"], false, "{p} is an open object");
         }
         // Every quantity states its unit (or that it is a count or
         // dimensionless) in its title.
@@ -262,13 +259,19 @@ fn schema_types_match_the_serialised_struct() {
         let has = |t: &str| types.iter().any(|x| x == t);
         match value {
             Value::Number(n) if n.is_u64() => {
-                assert!(has("integer") && !has("number"), "{p}: a count, schema {types:?}")
+                assert!(
+                    has("integer") && !has("number"),
+                    "{p}: a count, schema {types:?}"
+                )
             }
             Value::Number(_) => assert!(has("number") && !has("integer"), "{p}: {types:?}"),
             Value::String(text) => {
                 assert!(has("string"), "{p}: {types:?}");
                 if let Some(e) = node.get("enum") {
-                    assert!(e.as_array().unwrap().contains(value), "{p}: {text} not in {e}");
+                    assert!(
+                        e.as_array().unwrap().contains(value),
+                        "{p}: {text} not in {e}"
+                    );
                 }
             }
             Value::Array(a) => {
@@ -282,7 +285,10 @@ fn schema_types_match_the_serialised_struct() {
     }
     // The enums list exactly the variants serde knows.
     for (p, variants) in [
-        ("water.wetted_surface", &["draft", "waterline", "closed"][..]),
+        (
+            "water.wetted_surface",
+            &["draft", "waterline", "closed"][..],
+        ),
         ("water.gtilde_rule", &["exact", "centre"][..]),
         ("time.initial_state", &["consistent", "paper"][..]),
     ] {
@@ -320,19 +326,33 @@ fn schema_required_and_defaults_agree_with_serde() {
             set(&mut with, p, d.clone());
             let explicit = Config::from_json(&with.to_string());
             assert_eq!(
-                parsed,
-                explicit,
+                parsed, explicit,
                 "{p}: omitting it is not the same as writing the schema's default {d}"
             );
         }
     }
-    assert_eq!(defaults, 7, "defaults: wetted_surface, gtilde_rule, α, δ, initial_state, output, landing_points");
+    assert_eq!(
+        defaults, 7,
+        "defaults: wetted_surface, gtilde_rule, α, δ, initial_state, output, landing_points"
+    );
 }
+
+/// The rules of `Config::problems` that concern one field alone.
+const SINGLE_FIELD_RULES: [&str; 6] = [
+    "must be a finite number > 0",
+    "must be a finite number ≥ 0",
+    "must be between 3 and 200",
+    "must be at least 10",
+    "must be at least 2",
+    "must be at least 1/2",
+];
 
 /// For every field and a spread of probe values: whatever serde refuses
 /// (types, enums, unknown fields, nulls) the schema refuses too, and
-/// whatever the schema refuses `Config::from_json` refuses too; so the
-/// schema is neither looser on structure nor stricter than the code.
+/// whatever the schema refuses `Config::from_json` refuses too, and every
+/// refusal under a single-field rule the schema makes as well; so the
+/// schema is neither looser on structure or bounds nor stricter than the
+/// code.
 #[test]
 fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
     let v = validator();
@@ -364,13 +384,38 @@ fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
     ];
     let mut checked = 0;
     let mut refused_by_schema = 0;
+    let mut single_field = 0;
     for p in &paths {
-        for probe in &probes {
+        // Each of the field's own bounds, and either side of it.
+        let node = schema_node(&s, p);
+        let integer = type_names(node).iter().any(|t| t == "integer");
+        let mut field_probes = probes.to_vec();
+        for key in ["minimum", "exclusiveMinimum", "maximum"] {
+            if let Some(b) = node.get(key).and_then(Value::as_f64) {
+                if integer {
+                    let b = b as i64;
+                    field_probes.extend([json!(b - 1), json!(b), json!(b + 1)]);
+                } else {
+                    field_probes.extend([json!(b - 1e-6), json!(b), json!(b + 1e-6)]);
+                }
+            }
+        }
+        for probe in &field_probes {
             let mut doc = full.clone();
             set(&mut doc, p, probe.clone());
             let serde_ok = serde_json::from_value::<Config>(doc.clone()).is_ok();
-            let config_ok = Config::from_json(&doc.to_string()).is_ok();
+            let parsed = Config::from_json(&doc.to_string());
+            let config_ok = parsed.is_ok();
             let schema_ok = v.is_valid(&doc);
+            // A rule on this field alone is one the schema expresses too.
+            if let Err(errors) = &parsed {
+                if let [e] = &errors.0[..] {
+                    if e.path == *p && SINGLE_FIELD_RULES.iter().any(|r| e.rule.starts_with(r)) {
+                        assert!(!schema_ok, "{p} = {probe}: the schema misses `{e}`");
+                        single_field += 1;
+                    }
+                }
+            }
             assert!(
                 serde_ok || !schema_ok,
                 "{p} = {probe}: serde refuses it but the schema accepts it"
@@ -384,6 +429,10 @@ fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
         }
     }
     assert!(checked > 800);
+    assert!(
+        single_field > 50,
+        "only {single_field} single-field refusals"
+    );
     assert!(refused_by_schema > checked / 2);
     // An unknown key in every object is refused by both.
     let mut objects = vec![String::new()];
@@ -406,7 +455,10 @@ fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
 fn schema_rejects_bad_documents() {
     let v = validator();
     let cases: Vec<(&str, String)> = vec![
-        ("unknown top-level field", paper_with(|d| set(d, "colour", json!("red")))),
+        (
+            "unknown top-level field",
+            paper_with(|d| set(d, "colour", json!("red"))),
+        ),
         (
             "unknown nested field",
             paper_with(|d| set(d, "gear.colour", json!("red"))),
@@ -423,8 +475,14 @@ fn schema_rejects_bad_documents() {
             "negative length",
             paper_with(|d| set(d, "floating_beam.length", json!(-15.0))),
         ),
-        ("zero length", paper_with(|d| set(d, "landing_beam.length", json!(0)))),
-        ("zero time step", paper_with(|d| set(d, "time.step", json!(0.0)))),
+        (
+            "zero length",
+            paper_with(|d| set(d, "landing_beam.length", json!(0))),
+        ),
+        (
+            "zero time step",
+            paper_with(|d| set(d, "time.step", json!(0.0))),
+        ),
         (
             "negative damping",
             paper_with(|d| set(d, "gear.damping", json!(-1.0))),
@@ -433,9 +491,15 @@ fn schema_rejects_bad_documents() {
             "unknown enum value",
             paper_with(|d| set(d, "water.wetted_surface", json!("wet"))),
         ),
-        ("missing field", paper_with(|d| remove(d, "floating_beam.draft"))),
+        (
+            "missing field",
+            paper_with(|d| remove(d, "floating_beam.draft")),
+        ),
         ("missing section", paper_with(|d| remove(d, "time"))),
-        ("too few modes", paper_with(|d| set(d, "floating_beam.modes", json!(2)))),
+        (
+            "too few modes",
+            paper_with(|d| set(d, "floating_beam.modes", json!(2))),
+        ),
         (
             "Newmark δ below 1/2",
             paper_with(|d| set(d, "time.newmark_delta", json!(0.4))),
@@ -468,7 +532,10 @@ fn car_running_example_reads_the_paper_per_unit_width() {
     assert!(close(lb.bending_stiffness, 2e10) && close(c.gear.stiffness, 2e10));
     assert_eq!(c.gear.damping, 0.0);
     assert_eq!((lb.modes, fb.modes), (16, 16));
-    assert_eq!((w.interface_elements, w.free_surface_elements_per_side), (40, 1000));
+    assert_eq!(
+        (w.interface_elements, w.free_surface_elements_per_side),
+        (40, 1000)
+    );
     // The paper's fluid surface: 50 × 9.75 m in all.
     let span = fb.length
         + 2.0 * w.free_surface_elements_per_side as f64 * w.free_surface_element_length.unwrap();
@@ -526,7 +593,10 @@ struct Outcome {
 }
 
 fn landing_fsi(args: &[&str]) -> Outcome {
-    let out = Command::new(BIN).args(args).output().expect("runs landing-fsi");
+    let out = Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("runs landing-fsi");
     Outcome {
         code: out.status.code(),
         stdout: String::from_utf8(out.stdout).expect("utf-8 stdout"),
@@ -543,12 +613,29 @@ fn check_path(path: &Path) -> Outcome {
 fn refused(tag: &str, contents: &str, needles: &[&str]) {
     let file = TempFile::new(tag, contents);
     let out = check_path(&file.0);
-    assert_eq!(out.code, Some(2), "{tag}: exit code; stderr: {}", out.stderr);
-    assert!(out.stdout.is_empty(), "{tag}: printed a report: {}", out.stdout);
+    assert_eq!(
+        out.code,
+        Some(2),
+        "{tag}: exit code; stderr: {}",
+        out.stderr
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "{tag}: printed a report: {}",
+        out.stdout
+    );
     let name = format!("error: {}: ", file.0.display());
-    assert!(out.stderr.contains(&name), "{tag}: stderr does not name the file: {}", out.stderr);
+    assert!(
+        out.stderr.contains(&name),
+        "{tag}: stderr does not name the file: {}",
+        out.stderr
+    );
     for n in needles {
-        assert!(out.stderr.contains(n), "{tag}: stderr lacks {n:?}: {}", out.stderr);
+        assert!(
+            out.stderr.contains(n),
+            "{tag}: stderr lacks {n:?}: {}",
+            out.stderr
+        );
     }
 }
 
@@ -567,7 +654,12 @@ fn check_refuses_structural_errors() {
     refused(
         "wrong-type",
         &paper_with(|d| set(d, "gear.stiffness", json!("stiff"))),
-        &["gear.stiffness", "\"stiff\"", "invalid type", "expected f64"],
+        &[
+            "gear.stiffness",
+            "\"stiff\"",
+            "invalid type",
+            "expected f64",
+        ],
     );
     refused(
         "fractional-count",
@@ -582,7 +674,12 @@ fn check_refuses_structural_errors() {
     refused(
         "unknown-variant",
         &paper_with(|d| set(d, "water.gtilde_rule", json!("midpoint"))),
-        &["water.gtilde_rule", "unknown variant `midpoint`", "`exact`", "`centre`"],
+        &[
+            "water.gtilde_rule",
+            "unknown variant `midpoint`",
+            "`exact`",
+            "`centre`",
+        ],
     );
     refused(
         "missing-field",
@@ -610,8 +707,11 @@ fn check_refuses_non_finite_numbers() {
         &text,
         &["gravity = 1e999", "number out of range"],
     );
-    let text = paper_with(|d| set(d, "floating_beam.draft", json!(1234.5)))
-        .replacen("1234.5", "-2.5e+400", 1);
+    let text = paper_with(|d| set(d, "floating_beam.draft", json!(1234.5))).replacen(
+        "1234.5",
+        "-2.5e+400",
+        1,
+    );
     refused(
         "non-finite-draft",
         &text,
@@ -678,7 +778,10 @@ fn check_refuses_bad_discretisation() {
     refused(
         "interface-elements-below-modes",
         &paper_with(|d| set(d, "water.interface_elements", json!(8))),
-        &["water.interface_elements = 8", "at least floating_beam.modes = 16"],
+        &[
+            "water.interface_elements = 8",
+            "at least floating_beam.modes = 16",
+        ],
     );
     refused(
         "interface-elements-below-4",
@@ -701,17 +804,28 @@ fn check_refuses_bad_discretisation() {
     refused(
         "newmark-alpha",
         &paper_with(|d| set(d, "time.newmark_alpha", json!(0.2))),
-        &["time.newmark_alpha = 0.2", "(δ + 1/2)²/4 = 0.25", "unconditional stability"],
+        &[
+            "time.newmark_alpha = 0.2",
+            "(δ + 1/2)²/4 = 0.25",
+            "unconditional stability",
+        ],
     );
     refused(
         "newmark-alpha-for-delta",
         &paper_with(|d| set(d, "time.newmark_delta", json!(0.6))),
-        &["time.newmark_alpha = 0.25", "(δ + 1/2)²/4 = 0.3025", "for δ = 0.6"],
+        &[
+            "time.newmark_alpha = 0.25",
+            "(δ + 1/2)²/4 = 0.3025",
+            "for δ = 0.6",
+        ],
     );
     refused(
         "newmark-delta",
         &paper_with(|d| set(d, "time.newmark_delta", json!(0.4))),
-        &["time.newmark_delta = 0.4: must be at least 1/2", "unconditionally stable"],
+        &[
+            "time.newmark_delta = 0.4: must be at least 1/2",
+            "unconditionally stable",
+        ],
     );
     refused(
         "landing-points",
@@ -721,7 +835,10 @@ fn check_refuses_bad_discretisation() {
     refused(
         "floating-point-off-the-beam",
         &paper_with(|d| set(d, "output", json!({ "floating_points": [0.0, 7.6] }))),
-        &["output.floating_points[1] = 7.6: must lie on the floating beam", "[-7.5, 7.5]"],
+        &[
+            "output.floating_points[1] = 7.6: must lie on the floating beam",
+            "[-7.5, 7.5]",
+        ],
     );
 }
 
@@ -747,7 +864,11 @@ fn check_refuses_physically_inconsistent_cases() {
             set(d, "touchdown.vx", json!(-2.0));
             set(d, "touchdown.ax", json!(-0.4));
         }),
-        &["touchdown = x -2.5 vx -2 ax -0.4", "leaves the deck", "X = -17.500000 m"],
+        &[
+            "touchdown = x -2.5 vx -2 ax -0.4",
+            "leaves the deck",
+            "X = -17.500000 m",
+        ],
     );
     refused(
         "touchdown-off-deck",
@@ -769,7 +890,10 @@ fn check_refuses_physically_inconsistent_cases() {
     refused(
         "z-below-deck",
         &paper_with(|d| set(d, "touchdown.z", json!(0.04))),
-        &["touchdown.z = 0.04: must be above the deck", "thickness/2 = 0.05"],
+        &[
+            "touchdown.z = 0.04: must be above the deck",
+            "thickness/2 = 0.05",
+        ],
     );
     refused(
         "z-on-deck",
@@ -819,7 +943,41 @@ fn check_refuses_missing_and_malformed_files() {
         &format!("{paper}\n{{\"gravity\": -1}}"),
         &["(document): trailing characters at line"],
     );
-    refused("not-an-object", "[1, 2]", &["invalid type: sequence", "expected struct Config"]);
+    refused(
+        "not-an-object",
+        "[1, 2]",
+        &["(document): invalid type: array, expected a JSON object"],
+    );
+    // serde would read a struct written as an array positionally.
+    refused(
+        "positional-section",
+        &paper_with(|d| set(d, "gear", json!([2.0e4, 1.0e4, 0.1]))),
+        &["gear: invalid type: array, expected a JSON object"],
+    );
+    let positional = paper_with(|d| {
+        let doc = d.clone();
+        *d = Value::Array(
+            [
+                "$schema",
+                "description",
+                "gravity",
+                "landing_beam",
+                "floating_beam",
+                "gear",
+                "touchdown",
+                "water",
+                "time",
+            ]
+            .iter()
+            .map(|k| doc[*k].clone())
+            .collect(),
+        );
+    });
+    refused(
+        "positional-document",
+        &positional,
+        &["(document): invalid type: array, expected a JSON object"],
+    );
 }
 
 #[test]
@@ -829,7 +987,8 @@ fn check_accepts_the_paper_case() {
     assert!(out.stderr.is_empty(), "{}", out.stderr);
     assert!(out.stdout.contains("N = 2040"), "{}", out.stdout);
     assert!(
-        out.stdout.contains("stops at t = 5.000000 s at X = 2.500000 m"),
+        out.stdout
+            .contains("stops at t = 5.000000 s at X = 2.500000 m"),
         "{}",
         out.stdout
     );
@@ -858,7 +1017,11 @@ fn check_accepts_the_car_running_case() {
     let out = landing_fsi(&["check", CAR]);
     assert_eq!(out.code, Some(0), "{}", out.stderr);
     assert!(out.stdout.contains("N = 2040"), "{}", out.stdout);
-    assert!(out.stdout.contains("still rolling at the end"), "{}", out.stdout);
+    assert!(
+        out.stdout.contains("still rolling at the end"),
+        "{}",
+        out.stdout
+    );
     let out = landing_fsi(&["check", "--json", CAR]);
     assert_eq!(out.code, Some(0), "{}", out.stderr);
     let r: Value = serde_json::from_str(&out.stdout).expect("--json prints JSON");
@@ -885,6 +1048,10 @@ fn printed_config_is_valid_against_the_schema() {
         let errors: Vec<String> = v.iter_errors(&doc).map(|e| e.to_string()).collect();
         assert!(errors.is_empty(), "{args:?}: {errors:?}");
         let again = Config::from_json(&out.stdout).expect("the printed config reads back");
-        assert_eq!(resolved(&again), doc, "{args:?}: printing is not a fixed point");
+        assert_eq!(
+            resolved(&again),
+            doc,
+            "{args:?}: printing is not a fixed point"
+        );
     }
 }

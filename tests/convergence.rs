@@ -13,7 +13,10 @@ fn samples(c: &Config) -> Vec<(f64, f64)> {
     let t = h.series("t");
     let w = h.series("floating_w_mid_over_d");
     let f = h.series("fi_over_f0");
-    TIMES.iter().map(|&ti| (common::at(&t, &w, ti), common::at(&t, &f, ti))).collect()
+    TIMES
+        .iter()
+        .map(|&ti| (common::at(&t, &w, ti), common::at(&t, &f, ti)))
+        .collect()
 }
 
 fn table(label: &str, runs: &[Vec<(f64, f64)>]) -> Vec<[f64; 2]> {
@@ -70,10 +73,19 @@ fn mesh_doubling_changes_shrink() {
             samples(&c)
         })
         .collect();
-    table("mesh doubling (N_S 40, 80, 160; N_f 1000, 2000, 4000)", &runs);
+    table(
+        "mesh doubling (N_S 40, 80, 160; N_f 1000, 2000, 4000)",
+        &runs,
+    );
     for k in 0..TIMES.len() {
-        let dw = [(runs[0][k].0 - runs[1][k].0).abs(), (runs[1][k].0 - runs[2][k].0).abs()];
-        let df = [(runs[0][k].1 - runs[1][k].1).abs(), (runs[1][k].1 - runs[2][k].1).abs()];
+        let dw = [
+            (runs[0][k].0 - runs[1][k].0).abs(),
+            (runs[1][k].0 - runs[2][k].0).abs(),
+        ];
+        let df = [
+            (runs[0][k].1 - runs[1][k].1).abs(),
+            (runs[1][k].1 - runs[2][k].1).abs(),
+        ];
         assert!(dw[1] < dw[0], "t = {}: W changes {dw:?}", TIMES[k]);
         assert!(df[1] < df[0], "t = {}: F_i changes {df:?}", TIMES[k]);
     }

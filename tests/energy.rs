@@ -20,10 +20,17 @@ fn drift(surface: WettedSurface, r: usize) -> (f64, f64) {
     c.water.interface_elements = 20 * r;
     c.water.free_surface_elements_per_side = 500 * r;
     let (_, h) = common::run(&c);
-    let res = h.energy.iter().map(|e| e.residual.abs()).fold(0.0, f64::max);
+    let res = h
+        .energy
+        .iter()
+        .map(|e| e.residual.abs())
+        .fold(0.0, f64::max);
     let grav = h.energy.iter().map(|e| e.gravity.abs()).fold(0.0, f64::max);
     // Parked and undamped: nothing dissipates and the contact does no work.
-    assert!(h.energy.iter().all(|e| e.damper_dissipated == 0.0 && e.contact_work.abs() < 1e-12));
+    assert!(h
+        .energy
+        .iter()
+        .all(|e| e.damper_dissipated == 0.0 && e.contact_work.abs() < 1e-12));
     (res, grav)
 }
 
@@ -81,9 +88,16 @@ fn balance_closes_with_damper_and_moving_contact() {
     c.time.end = 2.0;
     let (_, h) = common::run(&c);
     let grav = h.energy.iter().map(|e| e.gravity.abs()).fold(0.0, f64::max);
-    let res = h.energy.iter().map(|e| e.residual.abs()).fold(0.0, f64::max);
+    let res = h
+        .energy
+        .iter()
+        .map(|e| e.residual.abs())
+        .fold(0.0, f64::max);
     let last = h.energy.last().expect("steps");
-    println!("residual {res:.3e}, dissipated {:.3e}, contact work {:.3e}, peak gravity {grav:.3e}", last.damper_dissipated, last.contact_work);
+    println!(
+        "residual {res:.3e}, dissipated {:.3e}, contact work {:.3e}, peak gravity {grav:.3e}",
+        last.damper_dissipated, last.contact_work
+    );
     assert!(res < 0.01 * grav, "residual {res} vs {grav}");
     assert!(last.damper_dissipated > 0.1 * grav && last.contact_work.abs() > 0.1 * grav);
 }

@@ -53,7 +53,11 @@ fn dimensionless_gap(a: &Config, b: &Config) -> f64 {
         .map(|k| {
             let (x, y) = (ha.column(k), hb.column(k));
             let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            x.iter().zip(&y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max) / peak
+            x.iter()
+                .zip(&y)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max)
+                / peak
         })
         .fold(0.0, f64::max)
 }
@@ -71,7 +75,10 @@ fn default_kernel_length_makes_results_unit_free() {
     let metres = rescaled(1.0, None);
     let centimetres = rescaled(100.0, None);
     let gap = dimensionless_gap(&metres, &centimetres);
-    assert!(gap < 1e-9, "default R0: m vs cm differ by {gap:e} of the peak");
+    assert!(
+        gap < 1e-9,
+        "default R0: m vs cm differ by {gap:e} of the peak"
+    );
     let gap_literal = dimensionless_gap(&rescaled(1.0, Some(1.0)), &rescaled(100.0, Some(1.0)));
     println!("m vs cm: default R0 {gap:.2e}, R0 = 1 unit {gap_literal:.2e}");
     assert!(gap_literal > 1e-7, "R0 = 1 unit: {gap_literal:e}");
@@ -100,7 +107,10 @@ fn default_kernel_length_leaves_no_growing_mode() {
     }
     let mesh = Mesh::landing(15.0, 0.05, 40, 1000, 0.375, WettedSurface::Draft);
     let sigma = free_surface_growth_rate(&mesh, 9.8, 1.0);
-    assert!((0.06..=0.13).contains(&sigma), "ln r in metres: σ = {sigma}");
+    assert!(
+        (0.06..=0.13).contains(&sigma),
+        "ln r in metres: σ = {sigma}"
+    );
 }
 
 /// (c) 60 s with the aircraft parked at X = 2.5 m: under the default R0 the
@@ -131,4 +141,3 @@ fn parked_load_has_no_heave_drift_over_60_s() {
     assert!(default < 0.03, "default R0: {default}");
     assert!(metres > 0.3, "R0 = 1 m: {metres}");
 }
-

@@ -18,7 +18,11 @@ fn paper_rollout_passes_the_middle_and_parks() {
     assert!(r.position(292.0 * dt) < 0.0 && r.position(293.0 * dt) > 0.0);
     assert_eq!(r.stop_time(), Some(5.0));
     for t in [5.0, 5.5, 7.0, 100.0] {
-        assert!((r.position(t) - 2.5).abs() < 1e-12, "X_C({t}) = {}", r.position(t));
+        assert!(
+            (r.position(t) - 2.5).abs() < 1e-12,
+            "X_C({t}) = {}",
+            r.position(t)
+        );
         assert_eq!(r.velocity(t), 0.0);
     }
     assert!((r.velocity(2.5) - 1.0).abs() < 1e-12);
@@ -39,6 +43,13 @@ fn simulated_contact_follows_and_stays_parked() {
         assert!((xi - r.position(*ti)).abs() < 1e-12);
     }
     let i292 = 292;
-    assert!(x[i292] < 0.0 && x[i292 + 1] > 0.0, "crossing between steps 292 and 293");
-    assert!(t.iter().zip(&x).filter(|(ti, _)| **ti >= 5.0).all(|(_, xi)| (xi - 2.5).abs() < 1e-12));
+    assert!(
+        x[i292] < 0.0 && x[i292 + 1] > 0.0,
+        "crossing between steps 292 and 293"
+    );
+    assert!(t
+        .iter()
+        .zip(&x)
+        .filter(|(ti, _)| **ti >= 5.0)
+        .all(|(_, xi)| (xi - 2.5).abs() < 1e-12));
 }

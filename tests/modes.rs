@@ -81,9 +81,14 @@ fn reference_quadrature_is_accurate() {
             let c = quad(&pts, |x| (k * x).cos());
             let c_exact = 2.0 * (k * a).sin() / k;
             // Relative to ∫|cos| ~ a (the sum's round-off scale).
-            assert!((c - c_exact).abs() <= 1e-14 * a, "cos k={k} a={a}: {c} vs {c_exact}");
+            assert!(
+                (c - c_exact).abs() <= 1e-14 * a,
+                "cos k={k} a={a}: {c} vs {c_exact}"
+            );
             // cosh scaled by 1/cosh(ka) (as the modes are), relative 1e-14.
-            let ch = quad(&pts, |x| (k * (x.abs() - a)).exp() * 0.5 * (1.0 + (-2.0 * k * x.abs()).exp()));
+            let ch = quad(&pts, |x| {
+                (k * (x.abs() - a)).exp() * 0.5 * (1.0 + (-2.0 * k * x.abs()).exp())
+            });
             let ch_exact = (-2.0 * k * a).exp_m1().abs() / k; // 2 sinh(ka)/k / e^{ka}
             assert!(
                 (ch - ch_exact).abs() <= 1e-14 * ch_exact,
@@ -106,7 +111,10 @@ fn first_roots_match_tables_model_and_the_full_length_equation() {
         // ulps of μ ≈ 2..7 plus the tables' last digit).
         assert!((mu - table).abs() <= 4e-15, "μ_{m} = {mu} vs table {table}");
         // MODEL.md prints six decimals: rounding error ≤ 5e-7.
-        assert!((mu - model).abs() <= 5e-7, "μ_{m} = {mu} vs MODEL.md {model}");
+        assert!(
+            (mu - model).abs() <= 5e-7,
+            "μ_{m} = {mu} vs MODEL.md {model}"
+        );
         // The independent Newton solution of cos x = sech x (the full-length
         // form) halves to the same root: 2e-15 (Newton ends at round-off).
         let x = 0.5 * full_length_root(n + 1);
@@ -122,30 +130,38 @@ fn first_roots_match_tables_model_and_the_full_length_equation() {
 fn high_roots_satisfy_their_equation() {
     // Every root the configuration may ask for (m ≤ 200), and m = 64 in
     // particular. For large μ, tanh μ = 1 − O(e^{−2μ}) so the root is the
-    // asymptote (2m − 3)π/4 to round-off once e^{−2μ} < 1e-16 (m ≥ 12);
-    // tolerance 1e-13 = ROOT_TOLERANCE (a few ulps of μ ≤ 155).
+    // asymptote (2m − 3)π/4 to within e^{−2μ} ≲ 5e-15 once m ≥ 12;
+    // tolerance 1e-13 = ROOT_TOLERANCE (≈ 2 ulps of μ_200 ≈ 312).
     let mut previous = 0.0;
+    let mut worst: f64 = 0.0;
     for m in 3..=200usize {
         let mu = free_free_root(m);
         let res = frequency_residual(m, mu);
-        // |residual| ≈ 2|δμ| + ulp(tan): ≤ 1e-12 admits δμ ≲ 5e-13 (a few
-        // ulps at μ ≈ 155); measured max is printed below.
+        // |residual| ≈ 2|δμ| + ulp(tan): ≤ 1e-12 admits δμ ≲ 5e-13 (≈ 9
+        // ulps at μ ≈ 312); the measured max is printed below.
         assert!(res.abs() <= 1e-12, "m = {m}: μ = {mu}, residual {res:e}");
+        worst = worst.max(res.abs());
         let asym = (2 * m - 3) as f64 * PI / 4.0;
         if m >= 12 {
-            assert!((mu - asym).abs() <= ROOT_TOLERANCE, "m = {m}: μ = {mu} vs {asym}");
+            assert!(
+                (mu - asym).abs() <= ROOT_TOLERANCE,
+                "m = {m}: μ = {mu} vs {asym}"
+            );
         } else {
             // Low roots: inside their own bracket (2m − 3)π/4 ± π/4, and
             // off the asymptote by the visible e^{−2μ} correction.
             assert!((mu - asym).abs() < PI / 4.0 && (mu - asym).abs() > 1e-15);
         }
         // Increasing, spaced by ≈ π/2 (one root per bracket).
-        assert!(mu - previous > 1.5 && (m == 3 || mu - previous < 1.6), "m = {m}");
+        assert!(
+            mu - previous > 1.5 && (m == 3 || mu - previous < 1.6),
+            "m = {m}"
+        );
         previous = mu;
     }
     let mu64 = free_free_root(64);
     let res = frequency_residual(64, mu64);
-    eprintln!("μ_64 = {mu64:.15}, residual {res:e}");
+    eprintln!("μ_64 = {mu64:.15}, residual {res:e}; max residual m ≤ 200: {worst:e}");
     assert!(res.abs() <= 1e-12);
     // μ_64 = 125π/4 to round-off (e^{−196} is far below an ulp).
     assert!((mu64 - 125.0 * PI / 4.0).abs() <= 2e-14);
@@ -178,7 +194,8 @@ fn orthogonality_error(length: f64, count: usize, panels: usize) -> f64 {
 #[test]
 fn sixteen_modes_are_orthonormal_to_a_over_2() {
     // 16 modes, 64 panels × 20 points: ≤ 1e-10 relative to a/2 as asked;
-    // measured ~1e-15 (round-off of a 1280-term sum), so also assert 1e-13.
+    // measured ≤ 1.4e-14 (round-off of a 1280-term sum), so also
+    // assert 1e-13.
     for &length in &[1.0, 15.0] {
         let e = orthogonality_error(length, 16, 64);
         eprintln!("orthogonality, L = {length}, 16 modes: {e:e}");
@@ -211,7 +228,11 @@ fn bending_energy_is_diagonal_with_omega_squared() {
         let a = 0.5 * length;
         let pts = composite(-a, a, 64);
         let curv: Vec<Vec<f64>> = (0..count)
-            .map(|k| pts.iter().map(|&(x, _)| modes.derivative(k, x, 2)).collect())
+            .map(|k| {
+                pts.iter()
+                    .map(|&(x, _)| modes.derivative(k, x, 2))
+                    .collect()
+            })
             .collect();
         let diag: Vec<f64> = (0..count)
             .map(|k| mass * length / 4.0 * modes.omega()[k].powi(2))
@@ -267,7 +288,10 @@ fn integrals_and_moments_match_quadrature() {
             let e_full = if k == 0 { a } else { 0.0 };
             let e_mom = if k == 1 { a * a / 3f64.sqrt() } else { 0.0 };
             assert!((full - e_full).abs() <= 1e-13 * a, "∫f_{k} = {full}");
-            assert!((moment - e_mom).abs() <= 1e-13 * a * a, "∫x f_{k} = {moment}");
+            assert!(
+                (moment - e_mom).abs() <= 1e-13 * a * a,
+                "∫x f_{k} = {moment}"
+            );
             for &(x0, x1) in &intervals {
                 let pts = composite(x0, x1, 32);
                 let q = quad(&pts, |x| modes.value(k, x));
@@ -282,8 +306,7 @@ fn integrals_and_moments_match_quadrature() {
                 let e3 = (f1 - q).abs() / l1;
                 let q2 = quad(&pts, |x| modes.antiderivative(k, x));
                 let l2 = quad(&pts, |x| modes.antiderivative(k, x).abs());
-                let f2 =
-                    modes.second_antiderivative(k, x1) - modes.second_antiderivative(k, x0);
+                let f2 = modes.second_antiderivative(k, x1) - modes.second_antiderivative(k, x0);
                 let e4 = (f2 - q2).abs() / l2;
                 worst = worst.max(e1).max(e2).max(e3).max(e4);
                 assert!(
@@ -318,7 +341,10 @@ fn slopes_and_curvatures_match_central_differences() {
                 let e1 = (modes.derivative(k, x, 1) - cd(0, x)).abs() / s;
                 let e2 = (modes.derivative(k, x, 2) - cd(1, x)).abs() / (s * s);
                 worst = worst.max(e1).max(e2);
-                assert!(e1 <= 1e-10 && e2 <= 1e-10, "mode {k} at x = {x}: {e1:e} {e2:e}");
+                assert!(
+                    e1 <= 1e-10 && e2 <= 1e-10,
+                    "mode {k} at x = {x}: {e1:e} {e2:e}"
+                );
             }
         }
         eprintln!("derivatives, L = {length}: worst relative {worst:e}");
@@ -335,9 +361,15 @@ fn exact_spring_frequency(length: f64, ei: f64, mass: f64, k: f64, lo: f64, hi: 
         let w = 2.0 * PI * f;
         let beta = (mass * w * w / ei).powf(0.25);
         let kappa = 4.0 * ei * beta.powi(3) / k;
-        let (ch, sh, c, s) = ((beta * a).cosh(), (beta * a).sinh(), (beta * a).cos(), (beta * a).sin());
+        let (ch, sh, c, s) = (
+            (beta * a).cosh(),
+            (beta * a).sinh(),
+            (beta * a).cos(),
+            (beta * a).sin(),
+        );
         let m = [[1.0, 1.0, kappa], [ch, -c, sh + s], [sh, s, ch + c]];
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let (mut lo, mut hi) = (lo, hi);
@@ -370,7 +402,13 @@ fn grounded_landing_beam_frequency_is_the_papers_4_31_hz() {
     let config = Config::paper();
     let lb = &config.landing_beam;
     assert_eq!(
-        (lb.length, lb.bending_stiffness, lb.mass_per_length, lb.modes, config.gear.stiffness),
+        (
+            lb.length,
+            lb.bending_stiffness,
+            lb.mass_per_length,
+            lb.modes,
+            config.gear.stiffness
+        ),
         (1.0, 200.0, 20.0, 16, 2e4)
     );
     let f16 = first_nonzero(&Structure::new(&config).grounded_landing_frequencies());
@@ -409,7 +447,11 @@ fn grounded_landing_beam_frequency_is_the_papers_4_31_hz() {
     assert!(f16 - f32_ < 2e-4);
     for (fa, fb) in [(f16, f32_), (f32_, f64_)] {
         let order = ((fa - exact) / (fb - exact)).log2();
-        eprintln!("modal truncation error {:e} → {:e} Hz: observed order {order:.3}", fa - exact, fb - exact);
+        eprintln!(
+            "modal truncation error {:e} → {:e} Hz: observed order {order:.3}",
+            fa - exact,
+            fb - exact
+        );
         assert!((2.7..=3.5).contains(&order), "order {order}");
     }
 }

@@ -26,8 +26,17 @@ fn series(name: &str) -> (Vec<f64>, Vec<f64>) {
 fn midpoint_deflection_peaks_near_0_6_s() {
     let (t, w) = series("floating_w_mid_over_d");
     let (i, when) = extreme_in(&t, &w, 0.0, 1.0, true);
-    assert!((0.45..=0.75).contains(&when), "max W/d {} at {when} s", w[i]);
-    assert!(w[i] > 0.05, "the middle rises (elastic up-bulge), W/d = {}", w[i]);
+    println!("extreme {} at {when} s", w[i]);
+    assert!(
+        (0.45..=0.75).contains(&when),
+        "max W/d {} at {when} s",
+        w[i]
+    );
+    assert!(
+        w[i] > 0.05,
+        "the middle rises (elastic up-bulge), W/d = {}",
+        w[i]
+    );
 }
 
 /// "... and falls to its minimum at around 1.46 s as the aircraft passes":
@@ -36,7 +45,12 @@ fn midpoint_deflection_peaks_near_0_6_s() {
 fn midpoint_deflection_lowest_as_aircraft_passes() {
     let (t, w) = series("floating_w_mid_over_d");
     let (i, when) = extreme_in(&t, &w, 0.0, 5.0, false);
-    assert!((1.40..=1.65).contains(&when), "min W/d {} at {when} s", w[i]);
+    println!("extreme {} at {when} s", w[i]);
+    assert!(
+        (1.40..=1.65).contains(&when),
+        "min W/d {} at {when} s",
+        w[i]
+    );
 }
 
 /// "F_d/F_0 oscillates with a stable frequency of 7 Hz" and "F_i with the
@@ -50,6 +64,7 @@ fn resultant_and_gear_force_oscillate_near_7_hz() {
     let (_, fi) = series("fi_over_f0");
     let f_d = dominant_frequency(&t, &fd, 0.5, 5.0, 4.0, 20.0);
     let f_i = dominant_frequency(&t, &fi, 0.5, 5.0, 4.0, 20.0);
+    println!("F_d peak {f_d} Hz, F_i peak {f_i} Hz");
     assert!((6.0..=8.0).contains(&f_d), "F_d peak at {f_d} Hz");
     assert!((6.0..=8.0).contains(&f_i), "F_i peak at {f_i} Hz");
     assert!((f_d - f_i).abs() < 0.1, "F_d {f_d} Hz vs F_i {f_i} Hz");
@@ -65,6 +80,7 @@ fn moment_has_the_force_frequency() {
     let (_, td) = series("td_over_t0");
     let f_d = dominant_frequency(&t, &fd, 0.5, 5.0, 4.0, 20.0);
     let f_t = dominant_frequency(&t, &td, 0.5, 5.0, 4.0, 20.0);
+    println!("T_d peak {f_t} Hz");
     assert!((f_d - f_t).abs() < 0.22, "F_d {f_d} Hz vs T_d {f_t} Hz");
 }
 
@@ -74,6 +90,7 @@ fn moment_has_the_force_frequency() {
 fn landing_beam_lowest_near_1_5_s() {
     let (t, z) = series("landing_z_mid_over_d");
     let (i, when) = extreme_in(&t, &z, 0.0, 5.0, false);
+    println!("extreme {} at {when} s", z[i]);
     assert!((1.4..=1.65).contains(&when), "min Z/d {} at {when} s", z[i]);
 }
 
@@ -84,8 +101,12 @@ fn landing_beam_lowest_near_1_5_s() {
 fn gear_carries_the_weight() {
     let (t, fi) = series("fi_over_f0");
     let mean = mean_in(&t, &fi, 4.0, 5.0);
+    println!("mean F_i/F_0 over 4-5 s: {mean}");
     let weight = -20.0 * 1.0 * 9.8 / (1000.0 * 9.8 * 0.05 * 1.0);
-    assert!((mean / weight - 1.0).abs() < 0.02, "mean F_i/F_0 {mean} vs {weight}");
+    assert!(
+        (mean / weight - 1.0).abs() < 0.02,
+        "mean F_i/F_0 {mean} vs {weight}"
+    );
 }
 
 /// The mid-point pressure after 3 s (paper: "about 2.5 Hz"; its ANSYS
@@ -99,8 +120,12 @@ fn gear_carries_the_weight() {
 fn midpoint_pressure_settles_near_2_2_hz() {
     let (t, p) = series("p_mid_over_p0");
     let f = dominant_frequency(&t, &p, 3.0, 5.0, 1.0, 5.0);
+    println!("p_mid peak after 3 s: {f} Hz");
     assert!((2.05..=2.3).contains(&f), "p_mid peak at {f} Hz");
-    assert!(f < 2.5 - 0.15, "the paper's 2.5 Hz is not what the model gives: {f} Hz");
+    assert!(
+        f < 2.5 - 0.15,
+        "the paper's 2.5 Hz is not what the model gives: {f} Hz"
+    );
 }
 
 /// "A stiffer floating beam raises the pressure frequency": halving and
@@ -117,15 +142,35 @@ fn stiffer_floating_beam_raises_the_pressure_frequency() {
         let mut c = Config::paper();
         c.floating_beam.bending_stiffness *= factor;
         let (_, h) = run(&c);
-        freqs.push(dominant_frequency(&h.series("t"), &h.series("p_mid_over_p0"), 3.0, 5.0, 1.0, 5.0));
+        freqs.push(dominant_frequency(
+            &h.series("t"),
+            &h.series("p_mid_over_p0"),
+            3.0,
+            5.0,
+            1.0,
+            5.0,
+        ));
     }
-    assert!(freqs[0] < f && f < freqs[1], "EI ×0.5, ×1, ×2: {} {f} {} Hz", freqs[0], freqs[1]);
+    println!(
+        "p_mid peak for EI x0.5, x1, x2: {} {f} {} Hz",
+        freqs[0], freqs[1]
+    );
+    assert!(
+        freqs[0] < f && f < freqs[1],
+        "EI ×0.5, ×1, ×2: {} {f} {} Hz",
+        freqs[0],
+        freqs[1]
+    );
     let wet = |ei: f64| {
         let k: f64 = 2.4;
         ((ei * k.powi(4) + 9800.0) / (50.0 + 1000.0 / k)).sqrt() / (2.0 * std::f64::consts::PI)
     };
     for (ei, fm) in [(1000.0, freqs[0]), (2000.0, f), (4000.0, freqs[1])] {
-        assert!((fm / wet(ei) - 1.0).abs() < 0.1, "EI {ei}: measured {fm} Hz, wet mode {} Hz", wet(ei));
+        assert!(
+            (fm / wet(ei) - 1.0).abs() < 0.1,
+            "EI {ei}: measured {fm} Hz, wet mode {} Hz",
+            wet(ei)
+        );
     }
 }
 
@@ -160,9 +205,20 @@ fn step_to_step_oscillation_comes_from_landing_modes_above_nyquist() {
     c.gear.damping = 0.0;
     let (_, h0) = run(&c);
     let undamped = alternating_rms(&h0.series("t"), &h0.series("fd_over_f0"));
+    println!("step-to-step rms of F_d/F_0: M_l = 16 {full}, M_l = 6 {below}, C = 0 {undamped}");
     assert!(full > 0.01, "the paper run shows it: rms {full} F_0");
     assert!(below < full / 10.0, "M_l = 6: {below} vs {full}");
     assert!(undamped < full / 10.0, "C = 0: {undamped} vs {full}");
-    let f6 = dominant_frequency(&h6.series("t"), &h6.series("fd_over_f0"), 0.5, 5.0, 4.0, 20.0);
-    assert!((6.0..=8.0).contains(&f6), "the 7 Hz oscillation stays: {f6} Hz");
+    let f6 = dominant_frequency(
+        &h6.series("t"),
+        &h6.series("fd_over_f0"),
+        0.5,
+        5.0,
+        4.0,
+        20.0,
+    );
+    assert!(
+        (6.0..=8.0).contains(&f6),
+        "the 7 Hz oscillation stays: {f6} Hz"
+    );
 }

@@ -20,13 +20,32 @@ fn absent_gear_leaves_deck_and_water_at_rest_and_aircraft_falls_freely() {
     let mut checked = 0;
     common::run_with(&c, |f| {
         let o = f.obs;
-        assert!(o.big_q.iter().chain(&o.big_q_dot).chain(&o.big_q_ddot).all(|&v| v == 0.0));
-        assert!(f.water.phi.iter().chain(&f.water.phi_dot).chain(&f.water.phi_ddot).all(|&v| v == 0.0));
+        assert!(o
+            .big_q
+            .iter()
+            .chain(&o.big_q_dot)
+            .chain(&o.big_q_ddot)
+            .all(|&v| v == 0.0));
+        assert!(f
+            .water
+            .phi
+            .iter()
+            .chain(&f.water.phi_dot)
+            .chain(&f.water.phi_ddot)
+            .all(|&v| v == 0.0));
         assert!(o.p_total.iter().all(|&p| p == 0.0) && o.fd() == 0.0 && o.td() == 0.0);
         let exact = vz * o.t - 0.5 * g * o.t * o.t;
-        assert!((o.landing_z - exact).abs() <= 1e-12 * (1.0 + exact.abs()), "t {}: {} vs {exact}", o.t, o.landing_z);
+        assert!(
+            (o.landing_z - exact).abs() <= 1e-12 * (1.0 + exact.abs()),
+            "t {}: {} vs {exact}",
+            o.t,
+            o.landing_z
+        );
         // The landing beam falls rigidly: no bending.
-        let spread = o.landing_w.iter().fold(0.0f64, |m, w| m.max((w - o.landing_z).abs()));
+        let spread = o
+            .landing_w
+            .iter()
+            .fold(0.0f64, |m, w| m.max((w - o.landing_z).abs()));
         assert!(spread <= 1e-12 * (1.0 + exact.abs()));
         checked += 1;
     });

@@ -46,7 +46,11 @@ fn hetenyi(ei: f64, k: f64, l: f64, p: f64, xc: f64, x: f64) -> f64 {
     // and of e^{s'(x−a)}, s' = β(1 + i), decaying from the right end.
     let sr = Complex::new(beta, beta);
     let basis = |j: usize, x: f64, n: u32| -> f64 {
-        let (e, d) = if j < 2 { (s * (x + a), s) } else { (sr * (x - a), sr) };
+        let (e, d) = if j < 2 {
+            (s * (x + a), s)
+        } else {
+            (sr * (x - a), sr)
+        };
         let z = d.powu(n) * e.exp();
         if j % 2 == 0 {
             z.re
@@ -80,11 +84,19 @@ fn modal_static_approaches_hetenyi() {
     let k = c.water.density * c.gravity;
     let xc = 2.5;
     let xs: Vec<f64> = (0..=300).map(|i| -7.5 + 15.0 * i as f64 / 300.0).collect();
-    let exact: Vec<f64> = xs.iter().map(|&x| hetenyi(fb.bending_stiffness, k, fb.length, p, xc, x)).collect();
+    let exact: Vec<f64> = xs
+        .iter()
+        .map(|&x| hetenyi(fb.bending_stiffness, k, fb.length, p, xc, x))
+        .collect();
     let peak = exact.iter().fold(0.0f64, |m, w| m.max(w.abs()));
     // Sanity of the closed form: vertical equilibrium ∫ k W dx = −p.
-    let integral: f64 = exact.iter().map(|w| w * 15.0 / 300.0).sum::<f64>() - 0.5 * (exact[0] + exact[300]) * 15.0 / 300.0;
-    assert!((k * integral + p).abs() < 1e-3 * p, "foundation reaction {} vs load {p}", -k * integral);
+    let integral: f64 = exact.iter().map(|w| w * 15.0 / 300.0).sum::<f64>()
+        - 0.5 * (exact[0] + exact[300]) * 15.0 / 300.0;
+    assert!(
+        (k * integral + p).abs() < 1e-3 * p,
+        "foundation reaction {} vs load {p}",
+        -k * integral
+    );
     let mut gaps = Vec::new();
     for n in [16, 32, 64] {
         let gap = xs
@@ -95,7 +107,10 @@ fn modal_static_approaches_hetenyi() {
             / peak;
         gaps.push(gap);
     }
-    println!("modal truncation gap (max-norm / peak): 16 {:.3e}, 32 {:.3e}, 64 {:.3e}", gaps[0], gaps[1], gaps[2]);
+    println!(
+        "modal truncation gap (max-norm / peak): 16 {:.3e}, 32 {:.3e}, 64 {:.3e}",
+        gaps[0], gaps[1], gaps[2]
+    );
     assert!(gaps[0] > gaps[1] && gaps[1] > gaps[2], "gaps {gaps:?}");
     assert!(gaps[2] < 1e-3, "64 modes: {}", gaps[2]);
 }
@@ -127,7 +142,10 @@ fn parked_aircraft_settles_on_the_static_solution() {
     let nl = model.structure.n_landing();
     let stat = model.static_solution(2.5);
     let q = &stat.as_slice()[nl..];
-    let static_w: Vec<f64> = pts.iter().map(|&x| model.floating_deflection(q, x)).collect();
+    let static_w: Vec<f64> = pts
+        .iter()
+        .map(|&x| model.floating_deflection(q, x))
+        .collect();
     let peak = static_w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for (k, &x) in pts.iter().enumerate() {
         let series: Vec<f64> = w.iter().map(|r| r[k]).collect();
@@ -140,5 +158,8 @@ fn parked_aircraft_settles_on_the_static_solution() {
     }
     let weight = -c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity;
     let mean_fi = mean_in(&t, &fi, 15.0, 30.0);
-    assert!((mean_fi / weight - 1.0).abs() < 1e-3, "mean F_i {mean_fi} vs {weight}");
+    assert!(
+        (mean_fi / weight - 1.0).abs() < 1e-3,
+        "mean F_i {mean_fi} vs {weight}"
+    );
 }

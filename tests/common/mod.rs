@@ -18,9 +18,9 @@ pub fn run(config: &Config) -> (Model, History) {
 }
 
 /// Run `config` and hand every frame to `f`.
-pub fn run_with(config: &Config, f: impl FnMut(&Frame<'_>)) -> Model {
+pub fn run_with(config: &Config, f: impl FnMut(&Frame<'_>) + Send) -> Model {
     struct Call<F>(F);
-    impl<F: FnMut(&Frame<'_>)> Observer for Call<F> {
+    impl<F: FnMut(&Frame<'_>) + Send> Observer for Call<F> {
         fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
             (self.0)(frame);
             Ok(())
@@ -68,7 +68,9 @@ pub fn extreme_in(t: &[f64], x: &[f64], a: f64, b: f64, largest: bool) -> (usize
 /// itself, not a bin.
 pub fn dominant_frequency(t: &[f64], x: &[f64], a: f64, b: f64, lo: f64, hi: f64) -> f64 {
     let (f, p) = spectrum(t, x, a, b, lo, hi, 0.001);
-    let k = (0..p.len()).max_by(|&i, &j| p[i].total_cmp(&p[j])).expect("band");
+    let k = (0..p.len())
+        .max_by(|&i, &j| p[i].total_cmp(&p[j]))
+        .expect("band");
     if k == 0 || k + 1 == p.len() {
         return f[k];
     }
@@ -79,7 +81,15 @@ pub fn dominant_frequency(t: &[f64], x: &[f64], a: f64, b: f64, lo: f64, hi: f64
 
 /// Hann-windowed power spectrum of x over t ∈ [a, b] on a grid of step
 /// `df` Hz in [lo, hi]: (frequencies, power).
-pub fn spectrum(t: &[f64], x: &[f64], a: f64, b: f64, lo: f64, hi: f64, df: f64) -> (Vec<f64>, Vec<f64>) {
+pub fn spectrum(
+    t: &[f64],
+    x: &[f64],
+    a: f64,
+    b: f64,
+    lo: f64,
+    hi: f64,
+    df: f64,
+) -> (Vec<f64>, Vec<f64>) {
     let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= a && t[i] <= b).collect();
     let n = idx.len();
     let mean = idx.iter().map(|&i| x[i]).sum::<f64>() / n as f64;
@@ -111,7 +121,10 @@ pub fn spectrum(t: &[f64], x: &[f64], a: f64, b: f64, lo: f64, hi: f64, df: f64)
 
 /// Mean of `x` over t ∈ [a, b].
 pub fn mean_in(t: &[f64], x: &[f64], a: f64, b: f64) -> f64 {
-    let v: Vec<f64> = (0..t.len()).filter(|&i| t[i] >= a && t[i] <= b).map(|i| x[i]).collect();
+    let v: Vec<f64> = (0..t.len())
+        .filter(|&i| t[i] >= a && t[i] <= b)
+        .map(|i| x[i])
+        .collect();
     v.iter().sum::<f64>() / v.len() as f64
 }
 

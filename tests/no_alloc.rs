@@ -1,0 +1,63 @@
+//! The time-step loop allocates nothing: a counting global allocator sees
+//! no allocation, in any thread, over 200 steps of a run once it is going.
+
+use landing_fsi::observe::{Frame, Observer};
+use landing_fsi::{Config, Model, Simulation};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+static COUNTING: AtomicBool = AtomicBool::new(false);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Counts between steps 50 and 250 (the first steps size the observation
+/// buffers and start the pool's threads).
+struct Window;
+
+impl Observer for Window {
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+        match frame.obs.step {
+            50 => COUNTING.store(true, Ordering::SeqCst),
+            250 => COUNTING.store(false, Ordering::SeqCst),
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn stepping_does_not_allocate() {
+    let mut c = Config::paper();
+    c.water.free_surface_elements_per_side = 200;
+    c.time.end = 1.5;
+    let model = Model::new(&c).expect("model");
+    let mut sim = Simulation::new(&model);
+    sim.run(&mut Window, &AtomicBool::new(false)).expect("run");
+    assert_eq!(sim.step_number(), 300);
+    assert_eq!(
+        ALLOCATIONS.load(Ordering::SeqCst),
+        0,
+        "allocations in 200 steps"
+    );
+}
