@@ -404,6 +404,17 @@ impl Config {
                 p.push("time.end", tm.end, "must be at most 1e8 steps".to_string());
             }
         }
+        if tm.step.is_finite() && tm.step > 0.0 {
+            // The archive stamps step k at k·Δt in integer nanoseconds.
+            let ns = tm.step * 1e9;
+            if (ns - ns.round()).abs() > 1e-3 || ns.round() < 1.0 {
+                p.push(
+                    "time.step",
+                    tm.step,
+                    "must be a whole number of nanoseconds (archive time stamps are k·Δt in ns)".into(),
+                );
+            }
+        }
         let (al, de) = (tm.newmark_alpha, tm.newmark_delta);
         p.finite("time.newmark_alpha", al);
         p.finite("time.newmark_delta", de);

@@ -22,6 +22,7 @@
 //! time stepping), [`stepper`] (the coupled Newmark scheme), [`observe`]
 //! (what each step shows), [`check`] (what a configuration implies).
 
+pub mod archive;
 pub mod bem;
 pub mod check;
 pub mod config;

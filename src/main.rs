@@ -4,6 +4,7 @@
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use landing_fsi::archive::{ArchiveOptions, ArchiveReader, ArchiveWriter, Topic};
 use landing_fsi::check::CheckReport;
 use landing_fsi::observe::{CsvHistory, Fanout, Frame, Observer, Peaks, RunEnd};
 use landing_fsi::{Config, Model, Simulation};
@@ -16,8 +17,11 @@ use std::time::{Duration, Instant};
 
 const EXAMPLES: &str = "\
 Examples:
-  landing-fsi run                                  # the paper's §7.2 landing
-  landing-fsi run examples/paper-7.2.json --history landing.csv
+  landing-fsi run                                  # the paper's §7.2 landing -> landing.mcap
+  landing-fsi run examples/paper-7.2.json -o paper.mcap --history paper.csv
+  landing-fsi run my-case.json --every 10 --no-free-surface -o light.mcap
+  landing-fsi info paper.mcap                      # build, config, topics, how it ended
+  landing-fsi reproduce paper.mcap -o again.mcap   # re-run from the archived config
   landing-fsi check examples/car-running-7.1.json  # what a config implies
   landing-fsi config > my-case.json                # start a new case from the default";
 
@@ -32,9 +36,24 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate a landing (default: the paper's §7.2 case).
+    /// Simulate a landing (default: the paper's §7.2 case) into a run archive.
     #[command(after_help = EXAMPLES)]
     Run(RunArgs),
+    /// Re-run the configuration archived in a run archive.
+    Reproduce {
+        /// The archive whose configuration to run again.
+        archive: PathBuf,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Describe a run archive: build, configuration, topics, how it ended.
+    Info {
+        /// The archive.
+        archive: PathBuf,
+        /// Print the description as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Validate a configuration and print what the run implies.
     Check {
         /// Configuration file (JSON); default: the paper's §7.2 case.
@@ -54,7 +73,32 @@ enum Command {
 struct RunArgs {
     /// Configuration file (JSON); default: the paper's §7.2 case.
     config: Option<PathBuf>,
-    /// Write the headline histories (paper scales) to this CSV file.
+    /// Archive every N-th step only (t = 0 always).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    every: u64,
+    /// Per-step topics to archive, comma-separated (default: all), e.g.
+    /// `gear,loads,energy`. /mesh and /summary are always written.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    topics: Option<Vec<String>>,
+    /// Leave out /free_surface (most of an archive's size).
+    #[arg(long)]
+    no_free_surface: bool,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+#[derive(Args)]
+struct OutputArgs {
+    /// The run archive to write (MCAP).
+    #[arg(short, long, value_name = "FILE", default_value = "landing.mcap")]
+    output: PathBuf,
+    /// Overwrite the archive if it exists.
+    #[arg(long)]
+    force: bool,
+    /// Write no archive.
+    #[arg(long, conflicts_with = "force")]
+    no_archive: bool,
+    /// Also write the headline histories (paper scales) to this CSV file.
     #[arg(long, value_name = "FILE")]
     history: Option<PathBuf>,
     /// No progress bar and no summary.
@@ -74,6 +118,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run(args),
+        Command::Reproduce { archive, output } => reproduce(&archive, output),
+        Command::Info { archive, json } => info(&archive, json),
         Command::Check { config, json } => check(config.as_deref(), json),
         Command::Config { config } => load(config.as_deref()).map(|c| {
             let text = serde_json::to_string_pretty(&c).expect("config serialises");
@@ -144,30 +190,149 @@ fn check(path: Option<&Path>, json: bool) -> Result<ExitCode, Failure> {
 
 fn run(args: RunArgs) -> Result<ExitCode, Failure> {
     let config = load(args.config.as_deref())?;
+    let mut topics: std::collections::BTreeSet<Topic> = match &args.topics {
+        None => Topic::per_step().collect(),
+        Some(names) => names
+            .iter()
+            .map(|n| {
+                Topic::from_name(n.trim())
+                    .filter(|t| !matches!(t, Topic::Mesh | Topic::Summary))
+                    .ok_or_else(|| {
+                        let known: Vec<&str> = Topic::per_step().map(Topic::name).collect();
+                        Failure::Input(format!("error: --topics: unknown topic {n:?} (known: {})", known.join(", ")))
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+    };
+    if args.no_free_surface {
+        topics.remove(&Topic::FreeSurface);
+    }
+    let options = ArchiveOptions {
+        every: args.every as usize,
+        topics,
+    };
+    simulate(&config, &options, &args.output)
+}
+
+fn reproduce(archive: &Path, output: OutputArgs) -> Result<ExitCode, Failure> {
+    let reader = ArchiveReader::open(archive).map_err(|e| Failure::Input(format!("error: {e}")))?;
+    let json = reader.config_json().map_err(|e| Failure::Input(format!("error: {e}")))?;
+    let text = String::from_utf8_lossy(&json);
+    let config = Config::from_json(&text).map_err(|e| {
+        Failure::Input(format!("error: {}: its config.json is refused: {e}", archive.display()))
+    })?;
+    let meta = reader.metadata();
+    let every = meta.get("every").and_then(|v| v.parse().ok()).unwrap_or(1);
+    let topics = meta
+        .get("topics")
+        .map(|t| t.split(',').filter_map(Topic::from_name).collect())
+        .unwrap_or_else(|| Topic::per_step().collect());
+    simulate(&config, &ArchiveOptions { every, topics }, &output)
+}
+
+fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
+    let reader = ArchiveReader::open(archive).map_err(|e| Failure::Input(format!("error: {e}")))?;
+    let info = reader.info().map_err(|e| Failure::Input(format!("error: {e}")))?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&info).expect("info serialises"));
+        return Ok(ExitCode::SUCCESS);
+    }
+    let m = &info.metadata;
+    let get = |k: &str| m.get(k).map(String::as_str).unwrap_or("?");
+    println!("{} ({} bytes, {} chunks)", info.path.display(), info.bytes, info.chunks);
+    println!(
+        "build     landing-fsi {} at {}{}, {}, {}",
+        get("crate_version"),
+        get("git_commit"),
+        if get("git_dirty") == "true" { " (dirty)" } else { "" },
+        get("rustc"),
+        get("target")
+    );
+    let c = &info.config;
+    println!(
+        "run       {} elements ({} interface, {} free surface, {} side; {} surface), {} + {} modes, Δt = {} s, {} steps planned, every {}",
+        get("elements"),
+        get("interface_elements"),
+        get("free_surface_elements"),
+        get("side_elements"),
+        get("wetted_surface"),
+        get("landing_modes"),
+        get("floating_modes"),
+        get("dt"),
+        get("steps_planned"),
+        get("every"),
+    );
+    println!(
+        "config    L = {} m, E_fI_f = {} N m², l = {} m, E_lI_l = {} N m², K = {} N/m, C = {} N s/m, touchdown x {} vx {} vz {} ax {}; sha256 {} ({})",
+        c["floating_beam"]["length"],
+        c["floating_beam"]["bending_stiffness"],
+        c["landing_beam"]["length"],
+        c["landing_beam"]["bending_stiffness"],
+        c["gear"]["stiffness"],
+        c["gear"]["damping"],
+        c["touchdown"]["x"],
+        c["touchdown"]["vx"],
+        c["touchdown"]["vz"],
+        c["touchdown"]["ax"],
+        get("config_sha256"),
+        if info.config_hash_matches { "matches config.json" } else { "DOES NOT match config.json" }
+    );
+    println!("topics");
+    for t in &info.topics {
+        println!("  {:<16} {:>8} messages  t = {} … {} s", t.topic, t.messages, t.first_time, t.last_time);
+    }
+    match &info.summary {
+        Some(s) => {
+            let end = s["end"].as_str().unwrap_or("?");
+            print!("ended     {end} after {} of {} steps", s["steps_done"], s["steps_planned"]);
+            if end == "diverged" {
+                print!(" (at step {}: {})", s["diverged_at_step"], s["cause"].as_str().unwrap_or("?"));
+            }
+            println!();
+        }
+        None => println!("ended     (no /summary: the run did not finish the file)"),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn simulate(config: &Config, options: &ArchiveOptions, args: &OutputArgs) -> Result<ExitCode, Failure> {
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
             .build_global()
             .context("setting up the thread pool")?;
     }
+    if !args.no_archive && !args.force && args.output.exists() {
+        return Err(Failure::Input(format!(
+            "error: {} exists; use --force to overwrite it or -o to name another file",
+            args.output.display()
+        )));
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
-        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
-            .context("installing the Ctrl-C handler")?;
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst)).context("installing the Ctrl-C handler")?;
     }
+    let model = Model::new(config).map_err(|e| Failure::Input(format!("error: {e}")))?;
     let mut csv = match &args.history {
         Some(p) => Some(CsvHistory::new(BufWriter::new(
             std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?,
         ))),
         None => None,
     };
-    let model = Model::new(&config).map_err(|e| Failure::Input(format!("error: {e}")))?;
+    let mut archive = if args.no_archive {
+        None
+    } else {
+        Some(ArchiveWriter::create(&args.output, &model, options, args.force).map_err(|e| Failure::Input(format!("error: {e:#}")))?)
+    };
     let mut progress = Progress::new(model.steps(), args.quiet);
     let mut peaks = Peaks::default();
     let mut sinks: Vec<&mut dyn Observer> = vec![&mut progress, &mut peaks];
     if let Some(c) = csv.as_mut() {
         sinks.push(c);
+    }
+    if let Some(a) = archive.as_mut() {
+        sinks.push(a);
     }
     let mut sim = Simulation::new(&model);
     let end = sim.run(&mut Fanout(sinks), &stop)?;
@@ -176,11 +341,14 @@ fn run(args: RunArgs) -> Result<ExitCode, Failure> {
         for (name, value, t) in &peaks.peaks {
             println!("  peak {name:<24} {value:>12.5} at t = {t:.4} s");
         }
+        if !args.no_archive {
+            println!("archive: {}", args.output.display());
+        }
     }
     Ok(match end {
         RunEnd::Completed { .. } => ExitCode::SUCCESS,
         RunEnd::Interrupted { .. } => {
-            eprintln!("interrupted: the history holds every step done");
+            eprintln!("interrupted: the archive and history hold every step done");
             ExitCode::from(EXIT_INTERRUPTED)
         }
         RunEnd::Diverged { step, cause } => {

@@ -208,7 +208,11 @@ pub const HISTORY_COLUMNS: [&str; 8] = [
 /// The headline values of one step in the paper's scales, in
 /// [`HISTORY_COLUMNS`] order.
 pub fn headline(frame: &Frame<'_>) -> [f64; 8] {
-    let (o, s) = (frame.obs, frame.scales);
+    headline_of(frame.obs, frame.scales)
+}
+
+/// [`headline`] from an observation and the scales.
+pub fn headline_of(o: &Observation, s: Scales) -> [f64; 8] {
     [
         o.t,
         o.x_contact,
@@ -306,14 +310,11 @@ pub struct Peaks {
     pub peaks: Vec<(&'static str, f64, f64)>,
 }
 
-impl Observer for Peaks {
-    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
-        let row = headline(frame);
+impl Peaks {
+    /// Take one headline row into account.
+    pub fn update(&mut self, row: &[f64; 8]) {
         if self.peaks.is_empty() {
-            self.peaks = HISTORY_COLUMNS[2..]
-                .iter()
-                .map(|c| (*c, 0.0, 0.0))
-                .collect();
+            self.peaks = HISTORY_COLUMNS[2..].iter().map(|c| (*c, 0.0, 0.0)).collect();
         }
         for (p, &v) in self.peaks.iter_mut().zip(&row[2..]) {
             if v.abs() > p.1.abs() {
@@ -321,6 +322,76 @@ impl Observer for Peaks {
                 p.2 = row[0];
             }
         }
+    }
+}
+
+impl Observer for Peaks {
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+        self.update(&headline(frame));
         Ok(())
+    }
+}
+
+impl Observation {
+    /// Overwrite with `src`, reusing this observation's buffers.
+    pub fn assign(&mut self, src: &Observation) {
+        let Observation {
+            step,
+            t,
+            x_contact,
+            v_contact,
+            q,
+            q_dot,
+            q_ddot,
+            big_q,
+            big_q_dot,
+            big_q_ddot,
+            w_centres,
+            w_dot_centres,
+            w_points,
+            w_dot_points,
+            landing_w,
+            landing_w_dot,
+            p_hydrodynamic,
+            p_hydrostatic,
+            p_total,
+            w_mid,
+            p_mid,
+            fd_parts,
+            td_parts,
+            fi_spring,
+            fi_damper,
+            compression,
+            landing_z,
+            energy,
+        } = self;
+        *step = src.step;
+        *t = src.t;
+        *x_contact = src.x_contact;
+        *v_contact = src.v_contact;
+        q.clone_from(&src.q);
+        q_dot.clone_from(&src.q_dot);
+        q_ddot.clone_from(&src.q_ddot);
+        big_q.clone_from(&src.big_q);
+        big_q_dot.clone_from(&src.big_q_dot);
+        big_q_ddot.clone_from(&src.big_q_ddot);
+        w_centres.clone_from(&src.w_centres);
+        w_dot_centres.clone_from(&src.w_dot_centres);
+        w_points.clone_from(&src.w_points);
+        w_dot_points.clone_from(&src.w_dot_points);
+        landing_w.clone_from(&src.landing_w);
+        landing_w_dot.clone_from(&src.landing_w_dot);
+        p_hydrodynamic.clone_from(&src.p_hydrodynamic);
+        p_hydrostatic.clone_from(&src.p_hydrostatic);
+        p_total.clone_from(&src.p_total);
+        *w_mid = src.w_mid;
+        *p_mid = src.p_mid;
+        *fd_parts = src.fd_parts;
+        *td_parts = src.td_parts;
+        *fi_spring = src.fi_spring;
+        *fi_damper = src.fi_damper;
+        *compression = src.compression;
+        *landing_z = src.landing_z;
+        *energy = src.energy;
     }
 }

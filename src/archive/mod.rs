@@ -1,0 +1,214 @@
+//! The run archive: every archived step of a run in one MCAP file, JSON
+//! messages under the JSON Schemas of `schemas/`, with the resolved
+//! configuration and the build that produced it inside.
+//!
+//! [`ArchiveWriter`] is an [`Observer`](crate::Observer): the solver thread
+//! copies each step into a recycled buffer and hands it to a writer thread
+//! that encodes and compresses, so archiving runs beside the solver.
+
+mod read;
+mod write;
+
+pub use read::{ArchiveError, ArchiveInfo, ArchiveReader, TopicInfo};
+pub use write::{ArchiveOptions, ArchiveWriter};
+
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+
+/// Version of the archive's message schemas; readers refuse others.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Name of the metadata record holding the build and run facts.
+pub const METADATA_NAME: &str = "landing-fsi";
+
+/// Name of the attachment holding the resolved configuration.
+pub const CONFIG_ATTACHMENT: &str = "config.json";
+
+/// A topic of the archive: its stable name and its schema (embedded from
+/// `schemas/`, so the file on disk is the one in the binary).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Topic {
+    /// W and Ẇ at output points and interface centres.
+    FloatingBeam,
+    /// w, ẇ along the landing beam; its position.
+    LandingBeam,
+    /// Pressure on every interface element.
+    Pressure,
+    /// φ, φ̇, η on every free-surface element.
+    FreeSurface,
+    /// Contact and gear force.
+    Gear,
+    /// F_d, T_d and their parts.
+    Loads,
+    /// q, Q and their rates.
+    Modal,
+    /// Energy components and balance.
+    Energy,
+    /// Elements and output points, once at t = 0.
+    Mesh,
+    /// How the run ended, once.
+    Summary,
+}
+
+impl Topic {
+    /// Every topic, in channel order.
+    pub const ALL: [Topic; 10] = [
+        Topic::Mesh,
+        Topic::FloatingBeam,
+        Topic::LandingBeam,
+        Topic::Pressure,
+        Topic::FreeSurface,
+        Topic::Gear,
+        Topic::Loads,
+        Topic::Modal,
+        Topic::Energy,
+        Topic::Summary,
+    ];
+
+    /// The per-step topics (all but /mesh and /summary).
+    pub fn per_step() -> impl Iterator<Item = Topic> {
+        Topic::ALL.into_iter().filter(|t| !matches!(t, Topic::Mesh | Topic::Summary))
+    }
+
+    /// Short name, e.g. `free_surface`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Topic::FloatingBeam => "floating_beam",
+            Topic::LandingBeam => "landing_beam",
+            Topic::Pressure => "pressure",
+            Topic::FreeSurface => "free_surface",
+            Topic::Gear => "gear",
+            Topic::Loads => "loads",
+            Topic::Modal => "modal",
+            Topic::Energy => "energy",
+            Topic::Mesh => "mesh",
+            Topic::Summary => "summary",
+        }
+    }
+
+    /// MCAP topic, e.g. `/free_surface`.
+    pub fn path(self) -> String {
+        format!("/{}", self.name())
+    }
+
+    /// The topic with this short name or path.
+    pub fn from_name(s: &str) -> Option<Topic> {
+        let s = s.strip_prefix('/').unwrap_or(s);
+        Topic::ALL.into_iter().find(|t| t.name() == s)
+    }
+
+    /// The JSON Schema text (draft 2020-12).
+    pub fn schema(self) -> &'static str {
+        match self {
+            Topic::FloatingBeam => include_str!("../../schemas/floating_beam.schema.json"),
+            Topic::LandingBeam => include_str!("../../schemas/landing_beam.schema.json"),
+            Topic::Pressure => include_str!("../../schemas/pressure.schema.json"),
+            Topic::FreeSurface => include_str!("../../schemas/free_surface.schema.json"),
+            Topic::Gear => include_str!("../../schemas/gear.schema.json"),
+            Topic::Loads => include_str!("../../schemas/loads.schema.json"),
+            Topic::Modal => include_str!("../../schemas/modal.schema.json"),
+            Topic::Energy => include_str!("../../schemas/energy.schema.json"),
+            Topic::Mesh => include_str!("../../schemas/mesh.schema.json"),
+            Topic::Summary => include_str!("../../schemas/summary.schema.json"),
+        }
+    }
+
+    /// Schema name registered in the MCAP file, e.g. `landing_fsi.FreeSurface`.
+    pub fn schema_name(self) -> String {
+        let camel: String = self
+            .name()
+            .split('_')
+            .map(|w| {
+                let mut c = w.chars();
+                c.next().map(|f| f.to_uppercase().chain(c).collect::<String>()).unwrap_or_default()
+            })
+            .collect();
+        format!("landing_fsi.{camel}")
+    }
+}
+
+/// The build that produced an archive (captured at compile time).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Build {
+    /// Crate version.
+    pub version: &'static str,
+    /// Git commit of the source tree.
+    pub git_commit: &'static str,
+    /// Whether tracked files differed from that commit.
+    pub git_dirty: &'static str,
+    /// `rustc --version`.
+    pub rustc: &'static str,
+    /// Target triple.
+    pub target: &'static str,
+}
+
+/// This binary's build.
+pub fn build() -> Build {
+    Build {
+        version: env!("CARGO_PKG_VERSION"),
+        git_commit: env!("LANDING_FSI_GIT_COMMIT"),
+        git_dirty: env!("LANDING_FSI_GIT_DIRTY"),
+        rustc: env!("LANDING_FSI_RUSTC"),
+        target: env!("LANDING_FSI_TARGET"),
+    }
+}
+
+/// Lower-case hex SHA-256 of `bytes`.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The metadata record of a run: build, scheme, sizes, config hash.
+pub fn metadata(model: &crate::Model, config_json: &[u8], options: &ArchiveOptions) -> BTreeMap<String, String> {
+    let b = build();
+    let c = &model.config;
+    let mesh = model.mesh();
+    let mut m = BTreeMap::new();
+    let mut put = |k: &str, v: String| {
+        m.insert(k.to_string(), v);
+    };
+    put("format_version", FORMAT_VERSION.to_string());
+    put("crate_version", b.version.into());
+    put("git_commit", b.git_commit.into());
+    put("git_dirty", b.git_dirty.into());
+    put("rustc", b.rustc.into());
+    put("target", b.target.into());
+    put("scheme", "paper (Appendix A, Newmark on the structure and on the water)".into());
+    put("initial_state", enum_name(&c.time.initial_state));
+    put("wetted_surface", enum_name(&c.water.wetted_surface));
+    put("gtilde_rule", enum_name(&c.water.gtilde_rule));
+    put("newmark_alpha", c.time.newmark_alpha.to_string());
+    put("newmark_delta", c.time.newmark_delta.to_string());
+    put("elements", mesh.len().to_string());
+    put("interface_elements", mesh.interface.len().to_string());
+    put("free_surface_elements", (2 * mesh.free_per_side).to_string());
+    put(
+        "side_elements",
+        (mesh.len() - 2 * mesh.free_per_side - mesh.interface.len()).to_string(),
+    );
+    put("landing_modes", c.landing_beam.modes.to_string());
+    put("floating_modes", c.floating_beam.modes.to_string());
+    put("dt", c.time.step.to_string());
+    put("dt_ns", options_dt_ns(c.time.step).to_string());
+    put("steps_planned", model.steps().to_string());
+    put("config_sha256", sha256_hex(config_json));
+    put("every", options.every.to_string());
+    put(
+        "topics",
+        options.topics.iter().map(|t| t.name()).collect::<Vec<_>>().join(","),
+    );
+    m
+}
+
+fn enum_name<T: Serialize>(v: &T) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// Δt in whole nanoseconds (the configuration guarantees it is whole).
+pub fn options_dt_ns(dt: f64) -> u64 {
+    (dt * 1e9).round() as u64
+}
