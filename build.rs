@@ -5,7 +5,9 @@ use std::process::Command;
 
 fn output(cmd: &str, args: &[&str]) -> Option<String> {
     let out = Command::new(cmd).args(args).output().ok()?;
-    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 fn main() {
@@ -20,7 +22,10 @@ fn main() {
     println!("cargo:rustc-env=LANDING_FSI_GIT_COMMIT={commit}");
     println!("cargo:rustc-env=LANDING_FSI_GIT_DIRTY={dirty}");
     println!("cargo:rustc-env=LANDING_FSI_RUSTC={rustc_version}");
-    println!("cargo:rustc-env=LANDING_FSI_TARGET={}", std::env::var("TARGET").unwrap_or_default());
+    println!(
+        "cargo:rustc-env=LANDING_FSI_TARGET={}",
+        std::env::var("TARGET").unwrap_or_default()
+    );
     // Re-run when HEAD or the index moves.
     for p in [".git/HEAD", ".git/index"] {
         if std::path::Path::new(p).exists() {

@@ -411,7 +411,8 @@ impl Config {
                 p.push(
                     "time.step",
                     tm.step,
-                    "must be a whole number of nanoseconds (archive time stamps are k·Δt in ns)".into(),
+                    "must be a whole number of nanoseconds (archive time stamps are k·Δt in ns)"
+                        .into(),
                 );
             }
         }

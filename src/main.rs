@@ -199,7 +199,10 @@ fn run(args: RunArgs) -> Result<ExitCode, Failure> {
                     .filter(|t| !matches!(t, Topic::Mesh | Topic::Summary))
                     .ok_or_else(|| {
                         let known: Vec<&str> = Topic::per_step().map(Topic::name).collect();
-                        Failure::Input(format!("error: --topics: unknown topic {n:?} (known: {})", known.join(", ")))
+                        Failure::Input(format!(
+                            "error: --topics: unknown topic {n:?} (known: {})",
+                            known.join(", ")
+                        ))
                     })
             })
             .collect::<Result<_, _>>()?,
@@ -216,10 +219,15 @@ fn run(args: RunArgs) -> Result<ExitCode, Failure> {
 
 fn reproduce(archive: &Path, output: OutputArgs) -> Result<ExitCode, Failure> {
     let reader = ArchiveReader::open(archive).map_err(|e| Failure::Input(format!("error: {e}")))?;
-    let json = reader.config_json().map_err(|e| Failure::Input(format!("error: {e}")))?;
+    let json = reader
+        .config_json()
+        .map_err(|e| Failure::Input(format!("error: {e}")))?;
     let text = String::from_utf8_lossy(&json);
     let config = Config::from_json(&text).map_err(|e| {
-        Failure::Input(format!("error: {}: its config.json is refused: {e}", archive.display()))
+        Failure::Input(format!(
+            "error: {}: its config.json is refused: {e}",
+            archive.display()
+        ))
     })?;
     let meta = reader.metadata();
     let every = meta.get("every").and_then(|v| v.parse().ok()).unwrap_or(1);
@@ -232,19 +240,33 @@ fn reproduce(archive: &Path, output: OutputArgs) -> Result<ExitCode, Failure> {
 
 fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
     let reader = ArchiveReader::open(archive).map_err(|e| Failure::Input(format!("error: {e}")))?;
-    let info = reader.info().map_err(|e| Failure::Input(format!("error: {e}")))?;
+    let info = reader
+        .info()
+        .map_err(|e| Failure::Input(format!("error: {e}")))?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&info).expect("info serialises"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&info).expect("info serialises")
+        );
         return Ok(ExitCode::SUCCESS);
     }
     let m = &info.metadata;
     let get = |k: &str| m.get(k).map(String::as_str).unwrap_or("?");
-    println!("{} ({} bytes, {} chunks)", info.path.display(), info.bytes, info.chunks);
+    println!(
+        "{} ({} bytes, {} chunks)",
+        info.path.display(),
+        info.bytes,
+        info.chunks
+    );
     println!(
         "build     landing-fsi {} at {}{}, {}, {}",
         get("crate_version"),
         get("git_commit"),
-        if get("git_dirty") == "true" { " (dirty)" } else { "" },
+        if get("git_dirty") == "true" {
+            " (dirty)"
+        } else {
+            ""
+        },
         get("rustc"),
         get("target")
     );
@@ -279,14 +301,24 @@ fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
     );
     println!("topics");
     for t in &info.topics {
-        println!("  {:<16} {:>8} messages  t = {} … {} s", t.topic, t.messages, t.first_time, t.last_time);
+        println!(
+            "  {:<16} {:>8} messages  t = {} … {} s",
+            t.topic, t.messages, t.first_time, t.last_time
+        );
     }
     match &info.summary {
         Some(s) => {
             let end = s["end"].as_str().unwrap_or("?");
-            print!("ended     {end} after {} of {} steps", s["steps_done"], s["steps_planned"]);
+            print!(
+                "ended     {end} after {} of {} steps",
+                s["steps_done"], s["steps_planned"]
+            );
             if end == "diverged" {
-                print!(" (at step {}: {})", s["diverged_at_step"], s["cause"].as_str().unwrap_or("?"));
+                print!(
+                    " (at step {}: {})",
+                    s["diverged_at_step"],
+                    s["cause"].as_str().unwrap_or("?")
+                );
             }
             println!();
         }
@@ -295,7 +327,11 @@ fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn simulate(config: &Config, options: &ArchiveOptions, args: &OutputArgs) -> Result<ExitCode, Failure> {
+fn simulate(
+    config: &Config,
+    options: &ArchiveOptions,
+    args: &OutputArgs,
+) -> Result<ExitCode, Failure> {
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
@@ -311,7 +347,8 @@ fn simulate(config: &Config, options: &ArchiveOptions, args: &OutputArgs) -> Res
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
-        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst)).context("installing the Ctrl-C handler")?;
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
+            .context("installing the Ctrl-C handler")?;
     }
     let model = Model::new(config).map_err(|e| Failure::Input(format!("error: {e}")))?;
     let mut csv = match &args.history {
@@ -323,7 +360,10 @@ fn simulate(config: &Config, options: &ArchiveOptions, args: &OutputArgs) -> Res
     let mut archive = if args.no_archive {
         None
     } else {
-        Some(ArchiveWriter::create(&args.output, &model, options, args.force).map_err(|e| Failure::Input(format!("error: {e:#}")))?)
+        Some(
+            ArchiveWriter::create(&args.output, &model, options, args.force)
+                .map_err(|e| Failure::Input(format!("error: {e:#}")))?,
+        )
     };
     let mut progress = Progress::new(model.steps(), args.quiet);
     let mut peaks = Peaks::default();

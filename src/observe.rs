@@ -314,7 +314,10 @@ impl Peaks {
     /// Take one headline row into account.
     pub fn update(&mut self, row: &[f64; 8]) {
         if self.peaks.is_empty() {
-            self.peaks = HISTORY_COLUMNS[2..].iter().map(|c| (*c, 0.0, 0.0)).collect();
+            self.peaks = HISTORY_COLUMNS[2..]
+                .iter()
+                .map(|c| (*c, 0.0, 0.0))
+                .collect();
         }
         for (p, &v) in self.peaks.iter_mut().zip(&row[2..]) {
             if v.abs() > p.1.abs() {

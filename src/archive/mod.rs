@@ -9,7 +9,7 @@
 mod read;
 mod write;
 
-pub use read::{ArchiveError, ArchiveInfo, ArchiveReader, TopicInfo};
+pub use read::{ArchiveError, ArchiveInfo, ArchiveReader, ArchivedMessage, TopicInfo};
 pub use write::{ArchiveOptions, ArchiveWriter};
 
 use serde::Serialize;
@@ -68,7 +68,9 @@ impl Topic {
 
     /// The per-step topics (all but /mesh and /summary).
     pub fn per_step() -> impl Iterator<Item = Topic> {
-        Topic::ALL.into_iter().filter(|t| !matches!(t, Topic::Mesh | Topic::Summary))
+        Topic::ALL
+            .into_iter()
+            .filter(|t| !matches!(t, Topic::Mesh | Topic::Summary))
     }
 
     /// Short name, e.g. `free_surface`.
@@ -121,7 +123,9 @@ impl Topic {
             .split('_')
             .map(|w| {
                 let mut c = w.chars();
-                c.next().map(|f| f.to_uppercase().chain(c).collect::<String>()).unwrap_or_default()
+                c.next()
+                    .map(|f| f.to_uppercase().chain(c).collect::<String>())
+                    .unwrap_or_default()
             })
             .collect();
         format!("landing_fsi.{camel}")
@@ -156,11 +160,18 @@ pub fn build() -> Build {
 
 /// Lower-case hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// The metadata record of a run: build, scheme, sizes, config hash.
-pub fn metadata(model: &crate::Model, config_json: &[u8], options: &ArchiveOptions) -> BTreeMap<String, String> {
+pub fn metadata(
+    model: &crate::Model,
+    config_json: &[u8],
+    options: &ArchiveOptions,
+) -> BTreeMap<String, String> {
     let b = build();
     let c = &model.config;
     let mesh = model.mesh();
@@ -174,7 +185,10 @@ pub fn metadata(model: &crate::Model, config_json: &[u8], options: &ArchiveOptio
     put("git_dirty", b.git_dirty.into());
     put("rustc", b.rustc.into());
     put("target", b.target.into());
-    put("scheme", "paper (Appendix A, Newmark on the structure and on the water)".into());
+    put(
+        "scheme",
+        "paper (Appendix A, Newmark on the structure and on the water)".into(),
+    );
     put("initial_state", enum_name(&c.time.initial_state));
     put("wetted_surface", enum_name(&c.water.wetted_surface));
     put("gtilde_rule", enum_name(&c.water.gtilde_rule));
@@ -182,7 +196,10 @@ pub fn metadata(model: &crate::Model, config_json: &[u8], options: &ArchiveOptio
     put("newmark_delta", c.time.newmark_delta.to_string());
     put("elements", mesh.len().to_string());
     put("interface_elements", mesh.interface.len().to_string());
-    put("free_surface_elements", (2 * mesh.free_per_side).to_string());
+    put(
+        "free_surface_elements",
+        (2 * mesh.free_per_side).to_string(),
+    );
     put(
         "side_elements",
         (mesh.len() - 2 * mesh.free_per_side - mesh.interface.len()).to_string(),
@@ -196,7 +213,12 @@ pub fn metadata(model: &crate::Model, config_json: &[u8], options: &ArchiveOptio
     put("every", options.every.to_string());
     put(
         "topics",
-        options.topics.iter().map(|t| t.name()).collect::<Vec<_>>().join(","),
+        options
+            .topics
+            .iter()
+            .map(|t| t.name())
+            .collect::<Vec<_>>()
+            .join(","),
     );
     m
 }

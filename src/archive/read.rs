@@ -85,6 +85,17 @@ pub struct ArchiveInfo {
     pub chunks: u64,
 }
 
+/// One message of an archive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArchivedMessage {
+    /// MCAP topic, e.g. `/gear`.
+    pub topic: String,
+    /// Log time (ns): step × Δt.
+    pub log_time: u64,
+    /// The JSON message.
+    pub data: Vec<u8>,
+}
+
 /// An open archive (memory-mapped; nothing is read until asked).
 pub struct ArchiveReader {
     path: PathBuf,
@@ -103,7 +114,8 @@ impl ArchiveReader {
         let file = std::fs::File::open(path).map_err(|e| ArchiveError::Unreadable(p.clone(), e))?;
         // SAFETY: the archive is only read; a file truncated underneath
         // us would be a concurrent writer's bug, as for any reader.
-        let map = unsafe { memmap2::Mmap::map(&file) }.map_err(|e| ArchiveError::Unreadable(p.clone(), e))?;
+        let map = unsafe { memmap2::Mmap::map(&file) }
+            .map_err(|e| ArchiveError::Unreadable(p.clone(), e))?;
         if map.len() < MAGIC.len() || &map[..MAGIC.len()] != MAGIC {
             return Err(ArchiveError::NotMcap(p));
         }
@@ -122,7 +134,9 @@ impl ArchiveReader {
             .metadata_indexes
             .iter()
             .find(|m| m.name == METADATA_NAME)
-            .ok_or_else(|| ArchiveError::Foreign(p.clone(), format!("no \"{METADATA_NAME}\" metadata record")))?;
+            .ok_or_else(|| {
+                ArchiveError::Foreign(p.clone(), format!("no \"{METADATA_NAME}\" metadata record"))
+            })?;
         let metadata = mcap::read::metadata(&map, index)
             .map_err(|e| ArchiveError::Corrupt(p.clone(), e.to_string()))?
             .metadata;
@@ -134,7 +148,12 @@ impl ArchiveReader {
                     format!("format version {v}; this build reads {FORMAT_VERSION}"),
                 ))
             }
-            None => return Err(ArchiveError::Foreign(p, "no format_version in its metadata".into())),
+            None => {
+                return Err(ArchiveError::Foreign(
+                    p,
+                    "no format_version in its metadata".into(),
+                ))
+            }
         }
         Ok(ArchiveReader {
             path: p,
@@ -171,7 +190,12 @@ impl ArchiveReader {
             .attachment_indexes
             .iter()
             .find(|a| a.name == CONFIG_ATTACHMENT)
-            .ok_or_else(|| ArchiveError::Foreign(self.path.clone(), format!("no {CONFIG_ATTACHMENT} attachment")))?;
+            .ok_or_else(|| {
+                ArchiveError::Foreign(
+                    self.path.clone(),
+                    format!("no {CONFIG_ATTACHMENT} attachment"),
+                )
+            })?;
         let a = mcap::read::attachment(&self.map, index).map_err(|e| self.corrupt(e))?;
         Ok(a.data.into_owned())
     }
@@ -188,7 +212,8 @@ impl ArchiveReader {
     /// Everything `info` reports.
     pub fn info(&self) -> Result<ArchiveInfo, ArchiveError> {
         let config = self.config_json()?;
-        let matches = self.metadata.get("config_sha256").map(String::as_str) == Some(&super::sha256_hex(&config));
+        let matches = self.metadata.get("config_sha256").map(String::as_str)
+            == Some(&super::sha256_hex(&config));
         let config: serde_json::Value = serde_json::from_slice(&config)
             .map_err(|e| ArchiveError::Corrupt(self.path.clone(), format!("config.json: {e}")))?;
         let stats = self.summary.stats.clone().unwrap_or_default();
@@ -230,7 +255,10 @@ impl ArchiveReader {
             return Ok((0, 0));
         };
         let times = |c: &mcap::records::ChunkIndex| -> Result<Vec<u64>, ArchiveError> {
-            let idx = self.summary.read_message_indexes(&self.map, c).map_err(|e| self.corrupt(e))?;
+            let idx = self
+                .summary
+                .read_message_indexes(&self.map, c)
+                .map_err(|e| self.corrupt(e))?;
             Ok(idx
                 .iter()
                 .filter(|(ch, _)| ch.id == id)
@@ -244,7 +272,12 @@ impl ArchiveReader {
 
     /// The /summary message, read from the last chunk that holds it.
     pub fn run_summary(&self) -> Result<Option<serde_json::Value>, ArchiveError> {
-        let Some((&id, _)) = self.summary.channels.iter().find(|(_, c)| c.topic == "/summary") else {
+        let Some((&id, _)) = self
+            .summary
+            .channels
+            .iter()
+            .find(|(_, c)| c.topic == "/summary")
+        else {
             return Ok(None);
         };
         let Some(chunk) = self
@@ -256,30 +289,40 @@ impl ArchiveReader {
         else {
             return Ok(None);
         };
-        for m in self.summary.stream_chunk(&self.map, chunk).map_err(|e| self.corrupt(e))? {
+        for m in self
+            .summary
+            .stream_chunk(&self.map, chunk)
+            .map_err(|e| self.corrupt(e))?
+        {
             let m = m.map_err(|e| self.corrupt(e))?;
             if m.channel.id == id {
-                return serde_json::from_slice(&m.data)
-                    .map(Some)
-                    .map_err(|e| ArchiveError::Corrupt(self.path.clone(), format!("/summary: {e}")));
+                return serde_json::from_slice(&m.data).map(Some).map_err(|e| {
+                    ArchiveError::Corrupt(self.path.clone(), format!("/summary: {e}"))
+                });
             }
         }
         Ok(None)
     }
 
-    /// Every message in file (= time) order: (topic, log time ns, JSON).
+    /// Every message in file (= time) order.
     /// Streams chunk by chunk; memory stays bounded by one chunk.
-    pub fn messages(&self) -> impl Iterator<Item = Result<(String, u64, Vec<u8>), ArchiveError>> + '_ {
-        let stream = mcap::MessageStream::new_with_options(&self.map, mcap::read::Options::ValidateChunkCrcs.into());
+    pub fn messages(&self) -> Box<dyn Iterator<Item = Result<ArchivedMessage, ArchiveError>> + '_> {
         let path = self.path.clone();
-        let stream = match stream {
-            Ok(s) => Some(s),
-            Err(_) => None,
-        };
-        stream.into_iter().flatten().map(move |m| {
-            m.map(|m| (m.channel.topic.clone(), m.log_time, m.data.into_owned()))
+        let options = mcap::read::Options::ValidateChunkCrcs.into();
+        match mcap::MessageStream::new_with_options(&self.map, options) {
+            Ok(stream) => Box::new(stream.map(move |m| {
+                m.map(|m| ArchivedMessage {
+                    topic: m.channel.topic.clone(),
+                    log_time: m.log_time,
+                    data: m.data.into_owned(),
+                })
                 .map_err(|e| ArchiveError::Corrupt(path.clone(), e.to_string()))
-        })
+            })),
+            Err(e) => Box::new(std::iter::once(Err(ArchiveError::Corrupt(
+                path,
+                e.to_string(),
+            )))),
+        }
     }
 }
 

@@ -66,7 +66,12 @@ impl ArchiveWriter {
     /// Create `path` (refusing an existing file unless `force`) and write
     /// the header, schemas, channels, metadata, the resolved configuration
     /// and /mesh.
-    pub fn create(path: &Path, model: &Model, options: &ArchiveOptions, force: bool) -> anyhow::Result<ArchiveWriter> {
+    pub fn create(
+        path: &Path,
+        model: &Model,
+        options: &ArchiveOptions,
+        force: bool,
+    ) -> anyhow::Result<ArchiveWriter> {
         let file = if force {
             File::create(path)
         } else {
@@ -91,11 +96,16 @@ impl ArchiveWriter {
         let mut channels = BTreeMap::new();
         let no_meta = BTreeMap::new();
         for topic in Topic::ALL {
-            let wanted = matches!(topic, Topic::Mesh | Topic::Summary) || options.topics.contains(&topic);
+            let wanted =
+                matches!(topic, Topic::Mesh | Topic::Summary) || options.topics.contains(&topic);
             if !wanted {
                 continue;
             }
-            let schema = w.add_schema(&topic.schema_name(), "jsonschema", topic.schema().as_bytes())?;
+            let schema = w.add_schema(
+                &topic.schema_name(),
+                "jsonschema",
+                topic.schema().as_bytes(),
+            )?;
             let channel = w.add_channel(schema, &topic.path(), "json", &no_meta)?;
             channels.insert(topic, channel);
         }
@@ -147,12 +157,16 @@ impl ArchiveWriter {
             .name("archive-encoder".into())
             .spawn(move || {
                 let encoding = encoder.serve(jobs_rx, recycle, encoded, reuse_rx);
-                let writing = writer.join().unwrap_or_else(|_| Err(anyhow!("the archive writer panicked")));
+                let writing = writer
+                    .join()
+                    .unwrap_or_else(|_| Err(anyhow!("the archive writer panicked")));
                 // The writer's error is the cause when both failed.
                 writing.and(encoding)
             })
             .context("starting the archive encoder")?;
-        let free_surface = (0..model.mesh().len()).filter(|&i| model.mesh().is_free(i)).collect();
+        let free_surface = (0..model.mesh().len())
+            .filter(|&i| model.mesh().is_free(i))
+            .collect();
         Ok(ArchiveWriter {
             every: options.every.max(1),
             free_surface,
@@ -239,7 +253,11 @@ struct Sink {
 }
 
 impl Sink {
-    fn serve(mut self, rx: Receiver<Encoded>, reuse: SyncSender<Vec<(Topic, Vec<u8>)>>) -> anyhow::Result<()> {
+    fn serve(
+        mut self,
+        rx: Receiver<Encoded>,
+        reuse: SyncSender<Vec<(Topic, Vec<u8>)>>,
+    ) -> anyhow::Result<()> {
         while let Ok(job) = rx.recv() {
             match job {
                 Encoded::Step(step, msgs) => {
@@ -294,7 +312,12 @@ struct Encoder {
 }
 
 /// Append `msg` as JSON for `topic` to `out`, reusing a buffer already there.
-fn encode<T: Serialize>(out: &mut Vec<(Topic, Vec<u8>)>, k: &mut usize, topic: Topic, msg: &T) -> anyhow::Result<()> {
+fn encode<T: Serialize>(
+    out: &mut Vec<(Topic, Vec<u8>)>,
+    k: &mut usize,
+    topic: Topic,
+    msg: &T,
+) -> anyhow::Result<()> {
     if *k == out.len() {
         out.push((topic, Vec::new()));
     }
@@ -468,7 +491,16 @@ impl Encoder {
             )?;
         }
         if on(Topic::Energy) {
-            encode(out, &mut k, Topic::Energy, &EnergyMsg { t, step, energy: o.energy })?;
+            encode(
+                out,
+                &mut k,
+                Topic::Energy,
+                &EnergyMsg {
+                    t,
+                    step,
+                    energy: o.energy,
+                },
+            )?;
         }
         out.truncate(k);
         Ok(())
@@ -478,7 +510,9 @@ impl Encoder {
         let (kind, steps_done, diverged, cause) = match end {
             RunEnd::Completed { steps } => ("completed", *steps, None, None),
             RunEnd::Interrupted { steps } => ("interrupted", *steps, None, None),
-            RunEnd::Diverged { step, cause } => ("diverged", step - 1, Some(*step), Some(cause.clone())),
+            RunEnd::Diverged { step, cause } => {
+                ("diverged", step - 1, Some(*step), Some(cause.clone()))
+            }
         };
         let peaks = self
             .peaks
