@@ -72,14 +72,7 @@ impl CheckReport {
         let w = &c.water;
         let fb = &c.floating_beam;
         let free_len = w.free_surface_element_length.expect("resolved");
-        let mesh = Mesh::landing(
-            fb.length,
-            fb.draft,
-            w.interface_elements,
-            w.free_surface_elements_per_side,
-            free_len,
-            w.wetted_surface,
-        );
+        let mesh = Mesh::from_config(c);
         let side_elements =
             mesh.len() - 2 * w.free_surface_elements_per_side - w.interface_elements;
         let steps = c.steps();

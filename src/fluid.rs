@@ -248,19 +248,6 @@ impl Water {
         }
     }
 
-    /// `out = C_2 Q̇ + h_2` style helper: rows of `C` on the interface times
-    /// `x`, added into `out` (length N_S).
-    pub fn interface_c_times(&self, x: &[f64], out: &mut [f64]) {
-        let r = self.mesh.interface.clone();
-        for (k, i) in r.enumerate() {
-            let mut acc = 0.0;
-            for (m, &xm) in x.iter().enumerate() {
-                acc += self.c[(i, m)] * xm;
-            }
-            out[k] += acc;
-        }
-    }
-
     /// `out = C_d x` (x on the interface, out per mode), N/m per unit.
     pub fn cd_times(&self, x: &[f64], out: &mut [f64]) {
         out.iter_mut().for_each(|o| *o = 0.0);

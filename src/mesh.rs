@@ -172,6 +172,21 @@ impl Mesh {
         }
     }
 
+    /// The mesh a resolved configuration describes.
+    pub fn from_config(c: &crate::Config) -> Mesh {
+        let w = &c.water;
+        let fb = &c.floating_beam;
+        Mesh::landing(
+            fb.length,
+            fb.draft,
+            w.interface_elements,
+            w.free_surface_elements_per_side,
+            w.free_surface_element_length
+                .expect("a resolved configuration"),
+            w.wetted_surface,
+        )
+    }
+
     /// Total number of elements N.
     pub fn len(&self) -> usize {
         self.elements.len()

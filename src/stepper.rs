@@ -74,14 +74,7 @@ impl Model {
         let nm = Newmark::new(c.time.step, c.time.newmark_alpha, c.time.newmark_delta);
         let w = &c.water;
         let fb = &c.floating_beam;
-        let mesh = Mesh::landing(
-            fb.length,
-            fb.draft,
-            w.interface_elements,
-            w.free_surface_elements_per_side,
-            w.free_surface_element_length.expect("resolved"),
-            w.wetted_surface,
-        );
+        let mesh = Mesh::from_config(c);
         let water = Water::new(
             mesh,
             &structure.floating,

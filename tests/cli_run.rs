@@ -40,6 +40,7 @@ fn history_csv_has_the_columns_and_exact_values() {
     let out = bin()
         .args([
             "run",
+            "--no-archive",
             cfg.to_str().unwrap(),
             "--history",
             csv.to_str().unwrap(),
@@ -78,7 +79,7 @@ fn history_csv_has_the_columns_and_exact_values() {
 fn run_prints_a_summary_of_peaks() {
     let cfg = write(&small(), "summary.json");
     let out = bin()
-        .args(["run", cfg.to_str().unwrap()])
+        .args(["run", "--no-archive", cfg.to_str().unwrap()])
         .output()
         .expect("run");
     assert!(out.status.success());
@@ -104,6 +105,7 @@ fn blow_up_stops_with_step_and_cause() {
     let out = bin()
         .args([
             "run",
+            "--no-archive",
             cfg.to_str().unwrap(),
             "--history",
             csv.to_str().unwrap(),
@@ -135,6 +137,7 @@ fn interrupt_leaves_a_complete_history() {
     let child = bin()
         .args([
             "run",
+            "--no-archive",
             cfg.to_str().unwrap(),
             "--history",
             csv.to_str().unwrap(),

@@ -89,7 +89,8 @@ impl ArchiveWriter {
         // depends on its worker count), no clocks anywhere.
         let mut w = WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
-            .compression_threads(0)
+            .compression_threads(2)
+            .chunk_size(Some(8 << 20))
             .compression_level(1)
             .profile("landing-fsi")
             .create(BufWriter::with_capacity(1 << 16, file))?;
