@@ -22,10 +22,12 @@
 //! time stepping), [`stepper`] (the coupled Newmark scheme), [`observe`]
 //! (what each step shows), [`check`] (what a configuration implies).
 
+pub mod analysis;
 pub mod archive;
 pub mod bem;
 pub mod check;
 pub mod config;
+pub mod diff;
 pub mod fluid;
 pub mod green;
 pub mod kinematics;
@@ -36,6 +38,7 @@ pub mod newmark;
 pub mod observe;
 pub mod stepper;
 pub mod structure;
+pub mod sweep;
 
 pub use config::Config;
 pub use observe::{Frame, Observer, RunEnd};

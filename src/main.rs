@@ -22,6 +22,8 @@ Examples:
   landing-fsi run my-case.json --every 10 --no-free-surface -o light.mcap
   landing-fsi info paper.mcap                      # build, config, topics, how it ended
   landing-fsi reproduce paper.mcap -o again.mcap   # re-run from the archived config
+  landing-fsi diff paper.mcap again.mcap --rtol 1e-9  # where, when, by how much two runs differ
+  landing-fsi sweep examples/sweep-gear-damping.json -o sweeps/damping
   landing-fsi check examples/car-running-7.1.json  # what a config implies
   landing-fsi config > my-case.json                # start a new case from the default";
 
@@ -39,6 +41,17 @@ enum Command {
     /// Simulate a landing (default: the paper's §7.2 case) into a run archive.
     #[command(after_help = EXAMPLES)]
     Run(RunArgs),
+    /// Run a parameter sweep: each case to its own archive, plus an index.
+    Sweep {
+        /// The sweep file (JSON: base configuration, cases and/or grid).
+        sweep: PathBuf,
+        /// Output folder (default: the sweep file's name without .json).
+        #[arg(short, long, value_name = "DIR")]
+        output: Option<PathBuf>,
+        /// Cases run at once (default: the number of cores).
+        #[arg(short, long, value_name = "N")]
+        jobs: Option<usize>,
+    },
     /// Re-run the configuration archived in a run archive.
     Reproduce {
         /// The archive whose configuration to run again.
@@ -54,6 +67,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Compare two run archives: build, configuration, and per topic where,
+    /// when and by how much the runs differ. Exit 0 equal within tolerance,
+    /// 1 different, 2 an input cannot be read.
+    Diff(DiffArgs),
     /// Validate a configuration and print what the run implies.
     Check {
         /// Configuration file (JSON); default: the paper's §7.2 case.
@@ -88,6 +105,34 @@ struct RunArgs {
 }
 
 #[derive(Args)]
+struct DiffArgs {
+    /// The first archive (A).
+    a: PathBuf,
+    /// The second archive (B), the reference: relative differences are on its values.
+    b: PathBuf,
+    /// Relative tolerance: values differ when |a − b| > atol + rtol·|b| (default 0: exact).
+    #[arg(long, value_name = "X", default_value_t = 0.0, value_parser = tolerance_value)]
+    rtol: f64,
+    /// Absolute tolerance (default 0: exact).
+    #[arg(long, value_name = "X", default_value_t = 0.0, value_parser = tolerance_value)]
+    atol: f64,
+    /// A topic's own tolerance, TOPIC=RTOL or TOPIC=RTOL:ATOL (without ATOL
+    /// the topic keeps --atol); repeatable, e.g. `--tol /free_surface=1e-9`.
+    #[arg(long = "tol", value_name = "TOPIC=RTOL[:ATOL]")]
+    tol: Vec<String>,
+    /// Compare only these topics, comma-separated, e.g. `gear,loads,summary`.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    topics: Option<Vec<String>>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+fn tolerance_value(s: &str) -> Result<f64, String> {
+    landing_fsi::diff::parse_tolerance_value(s)
+}
+
+#[derive(Args)]
 struct OutputArgs {
     /// The run archive to write (MCAP).
     #[arg(short, long, value_name = "FILE", default_value = "landing.mcap")]
@@ -115,11 +160,23 @@ const EXIT_DIVERGED: u8 = 3;
 const EXIT_INTERRUPTED: u8 = 130;
 
 fn main() -> ExitCode {
+    // Output piped into `head` and the like: end quietly, as Unix tools do,
+    // instead of panicking on the broken pipe.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run(args),
         Command::Reproduce { archive, output } => reproduce(&archive, output),
         Command::Info { archive, json } => info(&archive, json),
+        Command::Diff(args) => diff(args),
+        Command::Sweep {
+            sweep,
+            output,
+            jobs,
+        } => run_sweep(&sweep, output, jobs),
         Command::Check { config, json } => check(config.as_deref(), json),
         Command::Config { config } => load(config.as_deref()).map(|c| {
             let text = serde_json::to_string_pretty(&c).expect("config serialises");
@@ -215,6 +272,50 @@ fn run(args: RunArgs) -> Result<ExitCode, Failure> {
         topics,
     };
     simulate(&config, &options, &args.output)
+}
+
+fn run_sweep(
+    sweep: &Path,
+    output: Option<PathBuf>,
+    jobs: Option<usize>,
+) -> Result<ExitCode, Failure> {
+    let dir = output.unwrap_or_else(|| landing_fsi::sweep::default_dir(sweep));
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
+            .context("installing the Ctrl-C handler")?;
+    }
+    let index = landing_fsi::sweep::run(sweep, &dir, jobs, &stop)
+        .map_err(|e| Failure::Input(format!("error: {e:#}")))?;
+    let mut failed = 0;
+    for e in &index {
+        let status = serde_json::to_value(&e.status).expect("status serialises");
+        let status = status.as_str().unwrap_or("?");
+        match &e.error {
+            Some(err) => {
+                failed += 1;
+                println!("{:<24} {status:<9} {err}", e.case);
+            }
+            None => println!(
+                "{:<24} {status:<9} F_d {} Hz, p_mid {} Hz",
+                e.case,
+                e.fd_frequency.map_or("-".into(), |f| format!("{f:.2}")),
+                e.p_mid_frequency.map_or("-".into(), |f| format!("{f:.2}"))
+            ),
+        }
+    }
+    println!(
+        "index: {} and {}",
+        dir.join("index.json").display(),
+        dir.join("index.csv").display()
+    );
+    Ok(if failed > 0 {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 fn reproduce(archive: &Path, output: OutputArgs) -> Result<ExitCode, Failure> {
@@ -325,6 +426,47 @@ fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
         None => println!("ended     (no /summary: the run did not finish the file)"),
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn diff(args: DiffArgs) -> Result<ExitCode, Failure> {
+    use landing_fsi::diff::{parse_topic, parse_topic_tolerance, DiffOptions, Tolerance};
+    let mut options = DiffOptions {
+        tolerance: Tolerance {
+            rtol: args.rtol,
+            atol: args.atol,
+        },
+        ..DiffOptions::default()
+    };
+    for spec in &args.tol {
+        let (topic, tol) = parse_topic_tolerance(spec, args.atol)
+            .map_err(|e| Failure::Input(format!("error: --tol {e}")))?;
+        options.per_topic.insert(topic, tol);
+    }
+    if let Some(names) = &args.topics {
+        options.topics = Some(
+            names
+                .iter()
+                .map(|n| {
+                    parse_topic(n).map_err(|e| Failure::Input(format!("error: --topics: {e}")))
+                })
+                .collect::<Result<_, _>>()?,
+        );
+    }
+    let report = landing_fsi::diff::diff(&args.a, &args.b, &options)
+        .map_err(|e| Failure::Input(format!("error: {e}")))?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).expect("report serialises")
+        );
+    } else {
+        print!("{report}");
+    }
+    Ok(if report.differs() {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 fn simulate(

@@ -412,7 +412,7 @@ fn long_run(name: &str) -> (PathBuf, std::process::Child) {
         .spawn()
         .expect("spawn");
     let start = std::time::Instant::now();
-    // Several chunks (1 MiB each before compression) must be on disk.
+    // Several chunks (20 steps each) must be on disk.
     while std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0) < 3_000_000 {
         assert!(start.elapsed().as_secs() < 120, "run did not start");
         std::thread::sleep(std::time::Duration::from_millis(20));

@@ -222,3 +222,35 @@ fn step_to_step_oscillation_comes_from_landing_modes_above_nyquist() {
         "the 7 Hz oscillation stays: {f6} Hz"
     );
 }
+
+/// Why F_d rings at 7 Hz, above the 4.31 Hz of the landing system on its
+/// spring: the damper (C ω ≈ 4·10⁵ N/m at 7 Hz, twenty times K) holds the
+/// landing beam's centre, so the ring is its first symmetric bending mode
+/// with the centre clamped — two cantilevers of length l/2:
+/// f = 1.8751² / (2π (l/2)²) · √(E_lI_l/m_l) = 7.08 Hz. The paper's
+/// parameter studies follow from that (its Figs. 13–15): F_d's frequency
+/// falls with m_l and rises with E_lI_l as √(E_lI_l/m_l) (×2 each: ×1/√2
+/// and ×√2, asserted to 3 %), and does not move with K (asserted to 1 %).
+#[test]
+fn force_frequency_is_the_clamped_landing_beam_mode() {
+    let (t, fd) = series("fd_over_f0");
+    let f = dominant_frequency(&t, &fd, 0.5, 5.0, 4.0, 20.0);
+    let cantilever =
+        1.8751f64.powi(2) / (2.0 * std::f64::consts::PI * 0.25) * (200.0f64 / 20.0).sqrt();
+    println!("F_d {f} Hz, clamped-centre landing beam {cantilever} Hz");
+    assert!((f / cantilever - 1.0).abs() < 0.02, "{f} vs {cantilever}");
+    let measure = |edit: &dyn Fn(&mut Config)| {
+        let mut c = Config::paper();
+        edit(&mut c);
+        let (_, h) = run(&c);
+        dominant_frequency(&h.series("t"), &h.series("fd_over_f0"), 0.5, 5.0, 4.0, 20.0)
+    };
+    let heavy = measure(&|c| c.landing_beam.mass_per_length *= 2.0);
+    let stiff = measure(&|c| c.landing_beam.bending_stiffness *= 2.0);
+    let spring = measure(&|c| c.gear.stiffness *= 2.0);
+    println!("m_l ×2: {heavy} Hz, E_lI_l ×2: {stiff} Hz, K ×2: {spring} Hz");
+    let r2 = 2f64.sqrt();
+    assert!((heavy * r2 / f - 1.0).abs() < 0.03, "m_l ×2: {heavy}");
+    assert!((stiff / (f * r2) - 1.0).abs() < 0.03, "E_lI_l ×2: {stiff}");
+    assert!((spring / f - 1.0).abs() < 0.01, "K ×2: {spring}");
+}

@@ -7,9 +7,11 @@
 //! that encodes and compresses, so archiving runs beside the solver.
 
 mod read;
+mod stream;
 mod write;
 
 pub use read::{ArchiveError, ArchiveInfo, ArchiveReader, ArchivedMessage, TopicInfo};
+pub use stream::ArchiveStream;
 pub use write::{ArchiveOptions, ArchiveWriter};
 
 use serde::Serialize;

@@ -39,6 +39,10 @@ impl Default for ArchiveOptions {
 /// ride out a slow chunk, bounded so memory stays flat.
 const QUEUE: usize = 8;
 
+/// Archived steps per MCAP chunk (chunks also end at 8 MiB): what a killed
+/// run can lose, and large enough to compress well (§7.2: about 3 MiB).
+const STEPS_PER_CHUNK: usize = 20;
+
 /// One archived step, copied off the solver thread.
 #[derive(Default)]
 struct Snapshot {
@@ -123,6 +127,7 @@ impl ArchiveWriter {
         })?;
         let mut sink = Sink {
             w,
+            steps_in_chunk: 0,
             channels,
             sequence: BTreeMap::new(),
             dt_ns: options_dt_ns(model.config.time.step),
@@ -248,6 +253,7 @@ enum Encoded {
 /// The MCAP writer's thread: messages in, compressed chunks out.
 struct Sink {
     w: Writer<BufWriter<File>>,
+    steps_in_chunk: usize,
     channels: BTreeMap<Topic, u16>,
     sequence: BTreeMap<u16, u32>,
     dt_ns: u64,
@@ -266,6 +272,13 @@ impl Sink {
                         self.put(*topic, step, data)?;
                     }
                     let _ = reuse.send(msgs);
+                    // Close the chunk every few steps: a killed run then
+                    // loses at most those steps to the unfinished chunk.
+                    self.steps_in_chunk += 1;
+                    if self.steps_in_chunk == STEPS_PER_CHUNK {
+                        self.w.flush()?;
+                        self.steps_in_chunk = 0;
+                    }
                 }
                 Encoded::Finish(step, summary) => {
                     self.put(Topic::Summary, step, &summary)?;

@@ -60,27 +60,14 @@ pub fn extreme_in(t: &[f64], x: &[f64], a: f64, b: f64, largest: bool) -> (usize
     (i, t[i])
 }
 
-/// Frequency (Hz) of the strongest spectral peak of `x` sampled at `dt`
-/// over t ∈ [a, b] within the band [lo, hi] Hz: the mean is removed, a
-/// Hann window applied, the windowed DFT scanned on a 0.001 Hz grid (the
-/// zero-padded spectrum), the peak refined by a parabola. The grid is far
-/// finer than the 1/(b − a) resolution, so the result is the spectral peak
-/// itself, not a bin.
+/// Frequency (Hz) of the strongest spectral peak of `x` over t ∈ [a, b]
+/// within [lo, hi] Hz ([`landing_fsi::analysis::dominant_frequency`]:
+/// Hann window, 0.001 Hz scan, parabolic refinement).
 pub fn dominant_frequency(t: &[f64], x: &[f64], a: f64, b: f64, lo: f64, hi: f64) -> f64 {
-    let (f, p) = spectrum(t, x, a, b, lo, hi, 0.001);
-    let k = (0..p.len())
-        .max_by(|&i, &j| p[i].total_cmp(&p[j]))
-        .expect("band");
-    if k == 0 || k + 1 == p.len() {
-        return f[k];
-    }
-    let (y0, y1, y2) = (p[k - 1], p[k], p[k + 1]);
-    let d = 0.5 * (y0 - y2) / (y0 - 2.0 * y1 + y2);
-    f[k] + d * (f[1] - f[0])
+    landing_fsi::analysis::dominant_frequency(t, x, (a, b), (lo, hi)).expect("window holds samples")
 }
 
-/// Hann-windowed power spectrum of x over t ∈ [a, b] on a grid of step
-/// `df` Hz in [lo, hi]: (frequencies, power).
+/// Hann-windowed power spectrum ([`landing_fsi::analysis::spectrum`]).
 pub fn spectrum(
     t: &[f64],
     x: &[f64],
@@ -90,33 +77,7 @@ pub fn spectrum(
     hi: f64,
     df: f64,
 ) -> (Vec<f64>, Vec<f64>) {
-    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= a && t[i] <= b).collect();
-    let n = idx.len();
-    let mean = idx.iter().map(|&i| x[i]).sum::<f64>() / n as f64;
-    let t0 = t[idx[0]];
-    let samples: Vec<(f64, f64)> = idx
-        .iter()
-        .enumerate()
-        .map(|(k, &i)| {
-            let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1) as f64).cos();
-            (t[i] - t0, w * (x[i] - mean))
-        })
-        .collect();
-    let mut freqs = Vec::new();
-    let mut power = Vec::new();
-    let mut f = lo;
-    while f <= hi + 1e-12 {
-        let w = 2.0 * std::f64::consts::PI * f;
-        let (mut re, mut im) = (0.0, 0.0);
-        for &(tt, y) in &samples {
-            re += y * (w * tt).cos();
-            im -= y * (w * tt).sin();
-        }
-        freqs.push(f);
-        power.push(re * re + im * im);
-        f += df;
-    }
-    (freqs, power)
+    landing_fsi::analysis::spectrum(t, x, (a, b), (lo, hi), df)
 }
 
 /// Mean of `x` over t ∈ [a, b].

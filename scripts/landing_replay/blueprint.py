@@ -1,0 +1,110 @@
+"""The layout a viewer opens with: the side view and the pressure profile on
+the left, the time series on the right, the run's document in a tab. Every
+view follows the one time cursor, so scrubbing `sim_time` (or `step`) moves
+the side view, the profile and the cursor on every plot together."""
+
+from __future__ import annotations
+
+import rerun.blueprint as rrb
+
+from .recording import DIFFERENCES, SERIES, Scene
+from .recording import path as _path
+
+
+def path(*parts: str) -> str:
+    """An absolute entity path, as the blueprint stores it."""
+    return "/" + _path(*parts)
+
+
+def side_view_name(sc: Scene, who: str = "") -> str:
+    return f"Side view{who}: heights ×{sc.factor:g}"
+
+
+def _side(prefix: str, sc: Scene, who: str = "") -> rrb.Spatial2DView:
+    return rrb.Spatial2DView(
+        name=side_view_name(sc, who),
+        origin=path(prefix, "side"),
+        visual_bounds=rrb.VisualBounds2D(x_range=list(sc.x_range), y_range=list(sc.y_range)),
+    )
+
+
+def _pressure(prefix: str, who: str = "") -> rrb.BarChartView:
+    return rrb.BarChartView(name=f"Pressure p_d/p₀ along the beam{who}", origin=path(prefix, "pressure", "p_d"))
+
+
+def _series_views(prefixes: list[str]) -> list[rrb.TimeSeriesView]:
+    return [
+        rrb.TimeSeriesView(name=title, origin="/", contents=[path(p, "series", name) for p in prefixes])
+        for name, title, _parts in SERIES
+    ]
+
+
+def _energy_views(prefixes: list[str]) -> list[rrb.TimeSeriesView]:
+    views = []
+    for p in prefixes:
+        who = f" ({p})" if p else ""
+        views.append(rrb.TimeSeriesView(name=f"Energy terms [J/m]{who}", origin=path(p, "energy", "terms")))
+    views.append(rrb.TimeSeriesView(name="Energy total and residual [J/m]", origin="/",
+                                    contents=[path(p, "energy", "balance") for p in prefixes]))
+    return views
+
+
+def _modal(prefixes: list[str]) -> rrb.Container:
+    views = []
+    for p in prefixes:
+        who = f" ({p})" if p else ""
+        views += [rrb.TimeSeriesView(name=f"Landing beam modes q [m]{who}", origin=path(p, "modal", "q")),
+                  rrb.TimeSeriesView(name=f"Floating beam modes Q [m]{who}", origin=path(p, "modal", "Q"))]
+    return rrb.Grid(*views, grid_columns=2, name="Modal coordinates")
+
+
+def single(sc: Scene) -> rrb.Blueprint:
+    """One run."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(_side("", sc), _pressure(""), row_shares=[3, 2]),
+            rrb.Tabs(
+                rrb.Grid(*_series_views([""]), grid_columns=2, name="Time series"),
+                rrb.Grid(*_energy_views([""]), grid_columns=1, name="Energy"),
+                _modal([""]),
+                rrb.TextDocumentView(name="Run", origin="/run"),
+                active_tab=0,
+            ),
+            column_shares=[1, 1],
+        ),
+        rrb.TimePanel(timeline="sim_time", state="expanded"),
+        rrb.SelectionPanel(state="collapsed"),
+        auto_views=False,
+    )
+
+
+def compare(sc: Scene, a_name: str, b_name: str) -> rrb.Blueprint:
+    """Two runs under a/ and b/, and their differences."""
+    diffs = [
+        rrb.TimeSeriesView(name=f"Δ {title} (b − a)", origin=path("diff", "series", name))
+        for name, title, *_ in DIFFERENCES
+    ]
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(
+                _side("a", sc, f" a ({a_name})"),
+                _side("b", sc, f" b ({b_name})"),
+                rrb.Horizontal(_pressure("a", " (a)"), _pressure("b", " (b)")),
+                row_shares=[2, 2, 2],
+            ),
+            rrb.Tabs(
+                rrb.Grid(*_series_views(["a", "b"]), grid_columns=2, name="Time series (a, b)"),
+                rrb.Grid(*diffs, grid_columns=2, name="Differences (b − a)"),
+                rrb.Grid(*_energy_views(["a", "b"]), grid_columns=1, name="Energy"),
+                _modal(["a", "b"]),
+                rrb.TextDocumentView(name="Run a", origin="/a/run"),
+                rrb.TextDocumentView(name="Run b", origin="/b/run"),
+                rrb.TextDocumentView(name="a vs b", origin="/diff/run"),
+                active_tab=0,
+            ),
+            column_shares=[1, 1],
+        ),
+        rrb.TimePanel(timeline="sim_time", state="expanded"),
+        rrb.SelectionPanel(state="collapsed"),
+        auto_views=False,
+    )

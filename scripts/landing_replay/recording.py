@@ -1,0 +1,555 @@
+"""Turning a run into Rerun data: every per-step stream goes in with
+`rr.send_columns` (one call per entity for the whole run), profiles as
+partitioned columns built directly in Arrow.
+
+Entity paths (prefixed `a/` and `b/` when comparing two runs):
+
+    side/water, side/free_surface, side/floating_beam, side/landing_beam, side/gear
+    pressure/p_d                      bar chart of p_d/p0 along the beam
+    series/<name>                     time series in the paper's scales (SERIES)
+    energy/terms, energy/balance      energy terms [J/m]
+    modal/q, modal/Q                  modal coordinates [m]
+    run                               the metadata and configuration (markdown)
+    diff/series/<name>, diff/run      b − a at common times (comparing only)
+
+Timelines: `sim_time` (duration, the archive's log time: step × Δt in ns)
+and `step` (sequence).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+import pyarrow as pa
+import rerun as rr
+
+from .archive import Run, Series
+
+# Headline time series: (entity name, view title, [(topic, field, scale, legend)]).
+# scale: 1 = the field is already in the paper's scale; a key of /mesh.scales
+# divides by that scale.
+SERIES = [
+    ("F_i", "F_i/F₀: gear force", [
+        ("/gear", "force_over_f0", 1, "F_i/F₀"),
+        ("/gear", "spring", "force", "spring K e/F₀"),
+        ("/gear", "damper", "force", "damper C ė/F₀"),
+    ]),
+    ("F_d", "F_d/F₀: water force on the floating beam", [
+        ("/loads", "fd_over_f0", 1, "F_d/F₀"),
+        ("/loads", "fd_hydrodynamic", "force", "hydrodynamic/F₀"),
+        ("/loads", "fd_hydrostatic", "force", "hydrostatic/F₀"),
+    ]),
+    ("T_d", "T_d/T₀: water moment about the middle", [
+        ("/loads", "td_over_t0", 1, "T_d/T₀"),
+        ("/loads", "td_hydrodynamic", "moment", "hydrodynamic/T₀"),
+        ("/loads", "td_hydrostatic", "moment", "hydrostatic/T₀"),
+    ]),
+    ("W_mid", "W(0)/d: floating beam mid-point", [("/floating_beam", "w_mid_over_d", 1, "W(0)/d")]),
+    ("p_mid", "p_d(0)/p₀: pressure at the middle", [("/pressure", "mid_over_p0", 1, "p_d(0)/p₀")]),
+    ("compression", "e/d: gear compression", [("/gear", "compression", "length", "compression/d")]),
+    ("z_mid", "w(0)/d: landing beam centre", [("/landing_beam", "z_mid_over_d", 1, "w(0)/d")]),
+    ("x_contact", "X_C [m]: contact point", [("/gear", "x_contact", 1, "X_C [m]")]),
+]
+
+ENERGY_TERMS = [
+    "kinetic", "strain", "gear_spring", "gravity", "hydrostatic",
+    "water_kinetic", "free_surface", "damper_dissipated", "contact_work",
+]
+ENERGY_BALANCE = ["total", "residual"]
+
+# The differences shown when comparing: (entity name, title, topic, field, scale).
+DIFFERENCES = [(name, title, *parts[0][:3]) for name, title, parts in SERIES if name != "x_contact"] + [
+    ("energy_total", "total energy [J/m]", "/energy", "total", 1),
+]
+
+SIDE_ENTITIES = ["water", "free_surface", "floating_beam", "landing_beam", "gear"]
+
+# Colours per run: headline, then its parts.
+RUN_COLOURS = {
+    "": [(31, 119, 180), (120, 170, 215), (175, 205, 235)],
+    "a": [(31, 119, 180), (120, 170, 215), (175, 205, 235)],
+    "b": [(214, 39, 40), (235, 130, 120), (245, 185, 175)],
+    "diff": [(44, 160, 44)],
+}
+TERM_COLOURS = [
+    (31, 119, 180), (255, 127, 14), (44, 160, 44), (148, 103, 189), (140, 86, 75),
+    (23, 190, 207), (188, 189, 34), (214, 39, 40), (227, 119, 194), (0, 0, 0), (127, 127, 127),
+]
+SIDE_COLOURS = {
+    "water": (170, 170, 170),
+    "free_surface": (30, 110, 220),
+    "floating_beam": (80, 80, 90),
+    "landing_beam": (240, 140, 20),
+    "gear": (210, 30, 30),
+}
+
+
+def path(prefix: str, *parts: str) -> str:
+    return "/".join(p for p in (prefix, *parts) if p)
+
+
+# --------------------------------------------------------------------------
+# The side view's vertical exaggeration
+
+
+@dataclass
+class Scene:
+    """The side view's vertical factor and its bounds (screen coordinates)."""
+
+    factor: float
+    auto: bool
+    peak: float  # largest vertical displacement [m]
+    x_range: tuple[float, float]
+    y_range: tuple[float, float]
+
+
+def _nice_floor(x: float) -> float:
+    if not math.isfinite(x) or x <= 1:
+        return 1.0
+    k = math.floor(math.log10(x))
+    for m in (5, 2, 1):
+        if m * 10**k <= x:
+            return float(m * 10**k)
+    return float(10**k)
+
+
+def peak_displacement(run: Run) -> float:
+    """The largest |vertical displacement| the side view draws [m]."""
+    peaks = [0.0]
+    fb = run.topics.get("/floating_beam")
+    if fb is not None:
+        peaks += [np.nanmax(np.abs(fb["w_centres"]), initial=0), np.nanmax(np.abs(fb["w_points"]), initial=0)]
+    lb = run.topics.get("/landing_beam")
+    if lb is not None:
+        peaks.append(np.nanmax(np.abs(lb["w"]), initial=0))
+    fs = run.topics.get("/free_surface")
+    if fs is not None and fs["eta"].size:
+        peaks.append(np.nanmax(np.abs(fs["eta"]), initial=0))
+    return float(max(peaks))
+
+
+def _heights(run: Run) -> tuple[float, float]:
+    """The undeformed scene's lowest and highest Z [m] (waterline Z = 0)."""
+    m = run.mesh
+    d, h = float(m["draft"]), float(m["thickness"])
+    top = -d + h
+    lb = run.topics.get("/landing_beam")
+    if lb is not None and len(lb):
+        z0 = float(lb["z_centre"][0] - lb["w_centre"][0])
+        top = max(top, h / 2 - d + z0)
+    return -d, top
+
+
+def scene(runs: list[Run], factor: float | None = None) -> Scene:
+    """The vertical factor (auto: the run's peak displacement drawn as a tenth
+    of the view's width, the scene at most half as tall as wide; rounded down
+    to 1, 2 or 5 × 10^k) and the bounds that frame the platform."""
+    half = max(0.5 * float(r.mesh["floating_length"]) + (r.surface.reach if r.surface else 0.0) for r in runs)
+    half = max(half, max(0.5 * float(r.mesh["floating_length"]) * 1.5 for r in runs))
+    width = 2 * half
+    peak = max(peak_displacement(r) for r in runs)
+    lo = min(_heights(r)[0] for r in runs)
+    hi = max(_heights(r)[1] for r in runs)
+    auto = factor is None
+    if auto:
+        raw = 0.1 * width / peak if peak > 0 else 1.0
+        cap = 0.5 * width / (hi - lo + 2 * peak) if hi > lo else raw
+        factor = _nice_floor(min(raw, cap))
+    span_lo, span_hi = lo - peak, hi + peak
+    pad = 0.15 * (span_hi - span_lo) * factor + 0.02 * width
+    # Screen y points down: y = −factor · Z.
+    y_range = (-factor * span_hi - pad, -factor * span_lo + pad)
+    return Scene(float(factor), auto, peak, (-half, half), y_range)
+
+
+# --------------------------------------------------------------------------
+# Columns
+
+
+def _times(log_time: np.ndarray, step: np.ndarray) -> list[rr.TimeColumn]:
+    return [
+        rr.TimeColumn("sim_time", duration=np.asarray(log_time, np.int64).astype("timedelta64[ns]")),
+        rr.TimeColumn("step", sequence=np.asarray(step, np.int64)),
+    ]
+
+
+_STRIP_TYPE = rr.components.LineStrip2DBatch._ARROW_DATATYPE
+_TENSOR_TYPE = rr.components.TensorDataBatch._ARROW_DATATYPE
+
+
+def _strips_column(points: np.ndarray, split: list[int]) -> rr.ComponentColumn:
+    """Rows of line strips: `points` (rows, P, 2), each row cut into strips of `split` points."""
+    rows = points.shape[0]
+    flat = pa.array(np.ascontiguousarray(points, np.float32).reshape(-1), pa.float32())
+    inner = pa.FixedSizeListArray.from_arrays(flat, type=_STRIP_TYPE.value_type)
+    lengths = np.tile(np.asarray(split, np.int32), rows)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+    strips = pa.ListArray.from_arrays(pa.array(offsets), inner, type=_STRIP_TYPE)
+    batch = rr.components.LineStrip2DBatch(strips)
+    return rr.ComponentColumn(rr.LineStrips2D.descriptor_strips(), batch, lengths=np.full(rows, len(split)))
+
+
+def _tensor_column(values: np.ndarray, descriptor) -> rr.ComponentColumn:
+    """One 1-D f64 tensor per row (what a bar chart's values are)."""
+    rows, m = values.shape
+    shape_type = _TENSOR_TYPE.field("shape").type
+    names_type = _TENSOR_TYPE.field("names").type
+    union_type = _TENSOR_TYPE.field("buffer").type
+    shape = pa.ListArray.from_arrays(
+        pa.array(np.arange(rows + 1, dtype=np.int32)), pa.array(np.full(rows, m, np.uint64)), type=shape_type
+    )
+    names = pa.nulls(rows, type=names_type)
+    children = []
+    f64 = None
+    for i in range(union_type.num_fields):
+        f = union_type.field(i)
+        if f.name == "F64":
+            f64 = union_type.type_codes[i]
+            offsets = pa.array(np.arange(rows + 1, dtype=np.int32) * m)
+            children.append(pa.ListArray.from_arrays(offsets, pa.array(values.reshape(-1), pa.float64()), type=f.type))
+        else:
+            children.append(pa.array([], type=f.type))
+    type_ids = pa.array(np.full(rows, f64, np.int8))
+    value_offsets = pa.array(np.arange(rows, dtype=np.int32))
+    buffer = pa.Array.from_buffers(
+        union_type, rows, [None, type_ids.buffers()[1], value_offsets.buffers()[1]], children=children
+    )
+    struct = pa.StructArray.from_arrays([shape, names, buffer], fields=list(_TENSOR_TYPE))
+    return rr.ComponentColumn(descriptor, rr.components.TensorDataBatch(struct))
+
+
+def _scalars(rec, entity: str, s: Series, matrix: np.ndarray, names, colours, width=1.5) -> None:
+    matrix = np.asarray(matrix, np.float64)
+    if matrix.ndim == 1:
+        matrix = matrix[:, None]
+    rr.send_columns(entity, indexes=_times(s.log_time, s.step), columns=rr.Scalars.columns(scalars=matrix), recording=rec)
+    rr.log(
+        entity,
+        rr.SeriesLines(names=list(names), colors=list(colours)[: len(names)], widths=[width] * len(names)),
+        static=True,
+        recording=rec,
+    )
+
+
+def _scale(run: Run, key) -> float:
+    return 1.0 if key == 1 else float(run.scales[key])
+
+
+def headline(run: Run, topic: str, field: str, scale) -> Series | None:
+    """A headline series (as a one-column Series) in the paper's scale, or None when not archived."""
+    s = run.topics.get(topic)
+    if s is None or field not in s:
+        return None
+    return Series(topic, s.log_time, s.step, {field: s[field] / _scale(run, scale)})
+
+
+# --------------------------------------------------------------------------
+# Logging one run
+
+
+def log_run(rec, run: Run, prefix: str, sc: Scene) -> None:
+    """Every stream of `run` into `rec` under `prefix` ('' or 'a'/'b')."""
+    colours = RUN_COLOURS.get(prefix, RUN_COLOURS[""])
+    who = f"{prefix}: " if prefix else ""
+    _log_side(rec, run, prefix, sc)
+    _log_pressure(rec, run, prefix)
+    for name, _title, parts in SERIES:
+        cols, legends, base = [], [], None
+        for topic, field, scale, legend in parts:
+            s = run.topics.get(topic)
+            if s is None or field not in s:
+                continue
+            if base is None:
+                base = s
+            elif len(s) != len(base):
+                continue
+            cols.append(s[field] / _scale(run, scale))
+            legends.append(who + legend)
+        if base is not None:
+            _scalars(rec, path(prefix, "series", name), base, np.column_stack(cols), legends, colours, 2.0)
+    e = run.topics.get("/energy")
+    if e is not None:
+        terms = [t for t in ENERGY_TERMS if t in e]
+        if terms:
+            _scalars(rec, path(prefix, "energy", "terms"), e, np.column_stack([e[t] for t in terms]),
+                     [f"{who}{t} [J/m]" for t in terms], TERM_COLOURS)
+        bal = [t for t in ENERGY_BALANCE if t in e]
+        if bal:
+            _scalars(rec, path(prefix, "energy", "balance"), e, np.column_stack([e[t] for t in bal]),
+                     [f"{who}{t} [J/m]" for t in bal], colours if prefix else [TERM_COLOURS[9], TERM_COLOURS[7]])
+    m = run.topics.get("/modal")
+    if m is not None:
+        for field, label in (("q", "q"), ("Q", "Q")):
+            if field in m and m[field].shape[1]:
+                k = m[field].shape[1]
+                _scalars(rec, path(prefix, "modal", field), m, m[field], [f"{who}{label}{i + 1} [m]" for i in range(k)],
+                         [TERM_COLOURS[i % len(TERM_COLOURS)] for i in range(k)], 1.0)
+    rr.log(path(prefix, "run"), rr.TextDocument(document(run, sc), media_type=rr.MediaType.MARKDOWN),
+           static=True, recording=rec)
+
+
+def _geometry(run: Run):
+    m = run.mesh
+    return float(m["floating_length"]), float(m["draft"]), float(m["thickness"])
+
+
+def _log_side(rec, run: Run, prefix: str, sc: Scene) -> None:
+    f = sc.factor
+    L, d, h = _geometry(run)
+    side = lambda name: path(prefix, "side", name)  # noqa: E731
+    ui = lambda px: rr.components.Radius.ui_points(px)  # noqa: E731
+
+    # The calm waterline, once.
+    x0, x1 = sc.x_range
+    rr.log(side("water"), rr.LineStrips2D([[[x0, 0.0], [-L / 2, 0.0]], [[L / 2, 0.0], [x1, 0.0]]],
+                                          colors=[SIDE_COLOURS["water"]], radii=[ui(0.75)]),
+           static=True, recording=rec)
+
+    fs = run.topics.get("/free_surface")
+    if fs is not None and run.surface is not None and len(run.surface.x):
+        x = run.surface.x
+        left = int((x < 0).sum())
+        split = [n for n in (left, len(x) - left) if n > 0]
+        pts = np.empty((len(fs), len(x), 2))
+        pts[:, :, 0] = x
+        pts[:, :, 1] = -f * fs["eta"]
+        rr.send_columns(side("free_surface"), indexes=_times(fs.log_time, fs.step),
+                        columns=[_strips_column(pts, split)], recording=rec)
+        rr.log(side("free_surface"), rr.LineStrips2D.from_fields(colors=[SIDE_COLOURS["free_surface"]], radii=[ui(1.25)]),
+               static=True, recording=rec)
+
+    fb = run.topics.get("/floating_beam")
+    mesh = run.mesh
+    sx, ex = np.asarray(mesh["start_x"]), np.asarray(mesh["end_x"])
+    iface = np.asarray(mesh["interface"], np.int64)
+    xs = np.concatenate([0.5 * (sx[iface] + ex[iface]), np.asarray(mesh["floating_points"], float)])
+    order = np.argsort(xs, kind="stable")
+    xs = xs[order]
+    if fb is not None:
+        w = np.concatenate([fb["w_centres"], fb["w_points"]], axis=1)[:, order]
+        times = (fb.log_time, fb.step)
+    else:
+        w = np.zeros((1, len(xs)))
+        times = None
+    n, k = w.shape
+    outline = np.empty((n, 2 * k + 1, 2))
+    outline[:, :k, 0] = xs
+    outline[:, :k, 1] = -f * (-d + h + w)  # the deck
+    outline[:, k:2 * k, 0] = xs[::-1]
+    outline[:, k:2 * k, 1] = -f * (-d + w[:, ::-1])  # the bottom
+    outline[:, 2 * k] = outline[:, 0]
+    style = rr.LineStrips2D.from_fields(colors=[SIDE_COLOURS["floating_beam"]], radii=[ui(1.5)])
+    if times is not None:
+        rr.send_columns(side("floating_beam"), indexes=_times(*times), columns=[_strips_column(outline, [2 * k + 1])],
+                        recording=rec)
+        rr.log(side("floating_beam"), style, static=True, recording=rec)
+    else:
+        rr.log(side("floating_beam"), rr.LineStrips2D(outline[0][None], colors=[SIDE_COLOURS["floating_beam"]],
+                                                      radii=[ui(1.5)]), static=True, recording=rec)
+
+    lb = run.topics.get("/landing_beam")
+    if lb is None:
+        return
+    xl = np.asarray(mesh["landing_points"], float)
+    z0 = lb["z_centre"] - lb["w_centre"]  # Z_0 above the floating beam's mass centre
+    base = h / 2 - d  # the floating beam's mass centre above the waterline
+    pts = np.empty((len(lb), len(xl), 2))
+    pts[:, :, 0] = lb["x_centre"][:, None] + xl
+    pts[:, :, 1] = -f * (base + z0[:, None] + lb["w"])
+    rr.send_columns(side("landing_beam"), indexes=_times(lb.log_time, lb.step),
+                    columns=[_strips_column(pts, [len(xl)])], recording=rec)
+    rr.log(side("landing_beam"), rr.LineStrips2D.from_fields(colors=[SIDE_COLOURS["landing_beam"]], radii=[ui(3.0)]),
+           static=True, recording=rec)
+
+    g = run.topics.get("/gear")
+    free_length = ((run.config or {}).get("gear") or {}).get("free_length")
+    if g is None or free_length is None:
+        return
+    common, il, ig = np.intersect1d(lb.log_time, g.log_time, return_indices=True)
+    if not len(common):
+        return
+    top = base + lb["z_centre"][il]  # the landing beam's centre
+    bottom = top - (float(free_length) - g["compression"][ig])  # the deck contact: the gear's length below
+    seg = np.empty((len(common), 2, 2))
+    seg[:, :, 0] = lb["x_centre"][il][:, None]
+    seg[:, 0, 1] = -f * top
+    seg[:, 1, 1] = -f * bottom
+    rr.send_columns(side("gear"), indexes=_times(common, lb.step[il]), columns=[_strips_column(seg, [2])],
+                    recording=rec)
+    rr.log(side("gear"), rr.LineStrips2D.from_fields(colors=[SIDE_COLOURS["gear"]], radii=[ui(2.0)]),
+           static=True, recording=rec)
+
+
+def _log_pressure(rec, run: Run, prefix: str) -> None:
+    p = run.topics.get("/pressure")
+    if p is None or "total" not in p:
+        return
+    mesh = run.mesh
+    sx, ex = np.asarray(mesh["start_x"]), np.asarray(mesh["end_x"])
+    iface = np.asarray(mesh["interface"], np.int64)
+    x = 0.5 * (sx[iface] + ex[iface])
+    widths = np.abs(ex[iface] - sx[iface])
+    values = p["total"] / float(run.scales["pressure"])
+    entity = path(prefix, "pressure", "p_d")
+    rr.send_columns(entity, indexes=_times(p.log_time, p.step),
+                    columns=[_tensor_column(values, rr.BarChart.descriptor_values())], recording=rec)
+    colour = RUN_COLOURS.get(prefix, RUN_COLOURS[""])[0]
+    rr.log(entity, [
+        rr.components.TensorDataBatch(x).described(rr.BarChart.descriptor_abscissa()),
+        rr.components.LengthBatch(widths.astype(np.float32)).described(rr.BarChart.descriptor_widths()),
+        rr.components.ColorBatch([colour]).described(rr.BarChart.descriptor_color()),
+    ], static=True, recording=rec)
+
+
+# --------------------------------------------------------------------------
+# Comparing
+
+
+def log_differences(rec, a: Run, b: Run) -> list[str]:
+    """b − a of the headline series at the times both runs hold; returns the names logged."""
+    logged = []
+    for name, _title, topic, field, scale in DIFFERENCES:
+        sa, sb = headline(a, topic, field, scale), headline(b, topic, field, scale)
+        if sa is None or sb is None:
+            continue
+        common, ia, ib = np.intersect1d(sa.log_time, sb.log_time, return_indices=True)
+        if not len(common):
+            continue
+        s = Series(topic, common, sa.step[ia], {})
+        _scalars(rec, path("diff", "series", name), s, sb[field][ib] - sa[field][ia],
+                 [f"Δ {_legend(name)} (b − a)"], RUN_COLOURS["diff"], 2.0)
+        logged.append(name)
+    rr.log("diff/run", rr.TextDocument(diff_document(a, b, logged), media_type=rr.MediaType.MARKDOWN),
+           static=True, recording=rec)
+    return logged
+
+
+def _legend(name: str) -> str:
+    for n, title, parts in SERIES:
+        if n == name:
+            return parts[0][3]
+    return "total energy [J/m]" if name == "energy_total" else name
+
+
+# --------------------------------------------------------------------------
+# The text documents
+
+
+def replay_note(run: Run) -> str | None:
+    """What the reader says about a file it could not read to its end, or None."""
+    if run.complete:
+        return None
+    where = "it holds" if "truncated" in (run.damage or "") else "before it"
+    n, held = len(run.steps), run.held_steps
+    which = f"the {held} steps {where}" if n == held else f"{n} of the {held} steps {where}"
+    return f"{run.damage}: replaying {which}, t = {run.held_range[0]:g} … {run.held_range[1]:g} s"
+
+
+def document(run: Run, sc: Scene) -> str:
+    md = run.metadata
+    name = os.path.basename(run.path)
+    steps = run.steps
+    t = np.concatenate([s.log_time for s in run.topics.values()]) / 1e9
+    lines = [f"# landing-fsi run `{name}`", ""]
+    try:
+        size = os.path.getsize(run.path)
+        lines.append(f"**File** `{run.path}`, {size:,} bytes.")
+    except OSError:
+        lines.append(f"**File** `{run.path}`.")
+    lines.append("")
+    note = replay_note(run)
+    if note:
+        word = "Truncated" if "truncated" in (run.damage or "") else "Damaged"
+        lines += [f"**{word}.** The file is incomplete — {note}."
+                  + ("" if run.summary else " There is no `/summary`."), ""]
+    s = run.summary
+    if s is not None:
+        end = s.get("end")
+        how = f"**Ended** {end} after {s.get('steps_done')} of {s.get('steps_planned')} steps"
+        if end == "diverged":
+            how += f" (diverged at step {s.get('diverged_at_step')}: {s.get('cause')})"
+        lines += [how + ".", ""]
+    window = []
+    if run.window[0] is not None or run.window[1] is not None:
+        window.append(f"window t = {_t(run.window[0])} … {_t(run.window[1])} s")
+    if run.every > 1:
+        window.append(f"every {run.every}th archived step")
+    lines += [
+        f"**Replayed** {len(steps)} of the {run.held_steps} archived steps, "
+        f"t = {t.min():g} … {t.max():g} s" + (f" ({', '.join(window)})" if window else "") + ".",
+        "",
+        f"**Side view: heights ×{sc.factor:g}** ({'auto, from the peak vertical displacement' if sc.auto else 'set by --exaggerate'}"
+        f" {sc.peak:.4g} m). Every height — the beams, the gear, the free surface η — is multiplied by "
+        f"{sc.factor:g} and X is to scale, so the gear's length and the deflections stay in proportion. "
+        "Screen y points down: y = −factor × Z, Z up from the calm waterline. "
+        + (f"η is drawn {run.surface.reach:g} m beyond each end of the platform." if run.surface else ""),
+        "",
+        "**Scales** (the paper's): "
+        + ", ".join(f"{k} = {v:g}" for k, v in run.scales.items())
+        + " (d [m], p₀ = ρgd [Pa], F₀ = ρgdl [N/m], T₀ = F₀d [N]). Energies are in J/m.",
+        "",
+    ]
+    if s is not None and s.get("peaks"):
+        lines += ["## Peaks (from /summary)", "", "| series | value | t [s] |", "| --- | ---: | ---: |"]
+        lines += [f"| {p['series']} | {p['value']:.6g} | {p['t']:g} |" for p in s["peaks"]]
+        lines.append("")
+    lines += ["## Build and run (metadata `landing-fsi`)", "", "| key | value |", "| --- | --- |"]
+    lines += [f"| {k} | {_cell(v)} |" for k, v in sorted(md.items())]
+    lines += ["", "## Topics replayed", "", "| topic | steps |", "| --- | ---: |"]
+    lines += [f"| {k} | {len(v)} |" for k, v in run.topics.items()]
+    lines += ["", "## Configuration (`config.json`)", ""]
+    if run.config is not None:
+        lines += ["```json", json.dumps(run.config, indent=2, ensure_ascii=False), "```"]
+    else:
+        lines.append("(no config.json attachment)")
+    return "\n".join(lines) + "\n"
+
+
+def _cell(v) -> str:
+    return str(v).replace("|", "\\|").replace("\n", " ")
+
+
+def _t(x):
+    return "…" if x is None else f"{x:g}"
+
+
+def _flatten(d, prefix=""):
+    out = {}
+    if isinstance(d, dict):
+        for k, v in d.items():
+            out.update(_flatten(v, f"{prefix}{k}."))
+    else:
+        out[prefix[:-1]] = d
+    return out
+
+
+def diff_document(a: Run, b: Run, logged: list[str]) -> str:
+    lines = ["# Comparing two runs", "",
+             f"**a** `{a.path}`  ", f"**b** `{b.path}`", "",
+             "The `diff/series/*` entities are b − a at the times both archives hold "
+             "(on `step`, a's step number).", ""]
+    if logged:
+        lines.append("Differences: " + ", ".join(f"`{n}`" for n in logged) + ".")
+    else:
+        lines.append("**No common time points**: no differences.")
+    fa, fb = _flatten(a.config or {}), _flatten(b.config or {})
+    changed = [k for k in sorted(set(fa) | set(fb)) if fa.get(k) != fb.get(k) and k not in ("description", "$schema")]
+    lines += ["", "## Configuration differences", ""]
+    if changed:
+        lines += ["| field | a | b |", "| --- | --- | --- |"]
+        lines += [f"| {k} | {_cell(fa.get(k, '—'))} | {_cell(fb.get(k, '—'))} |" for k in changed]
+    else:
+        lines.append("None (same resolved configuration).")
+    ma, mb = a.metadata, b.metadata
+    builds = [k for k in ("crate_version", "git_commit", "git_dirty", "rustc", "scheme") if ma.get(k) != mb.get(k)]
+    lines += ["", "## Build differences", ""]
+    if builds:
+        lines += ["| key | a | b |", "| --- | --- | --- |"]
+        lines += [f"| {k} | {_cell(ma.get(k, '—'))} | {_cell(mb.get(k, '—'))} |" for k in builds]
+    else:
+        lines.append("None (same build).")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,1549 @@
+//! Comparing two run archives: where, when and by how much two runs differ.
+//!
+//! [`diff`] first checks that both files are finished landing-fsi archives
+//! ([`ArchiveReader::open`], which reads only the summary section), compares
+//! what the files say about the runs (build, every configuration key, the
+//! other metadata), then streams both files' messages side by side in time
+//! order ([`ArchiveStream`]) and compares the messages of each topic that
+//! share a log time. Memory is bounded by a chunk of each file and one
+//! step's messages, not by the length of the files.
+//!
+//! Numbers compare under a [`Tolerance`]: values `a` (first file) and `b`
+//! (second) differ when |a − b| > atol + rtol·|b|. Messages are matched by
+//! log time (runs with different Δt are compared at their common times);
+//! the once-per-run `/summary` messages are matched with each other
+//! whatever their times. The fields `t` and `step` of the per-step topics
+//! restate the log time and are not compared. Arrays whose lengths differ
+//! are reported as a shape change and not compared element by element;
+//! strings, booleans, nulls and mismatched types are reported as value
+//! changes. The [`Outcome`] is about what the runs computed: a number
+//! beyond the tolerance, a shape, value or field change, or a message only
+//! in one file makes the runs [`Outcome::Different`]. Build, configuration
+//! and other metadata differences are reported (and named in the verdict)
+//! but do not decide it: they say why results moved, and comparing builds
+//! or configurations is what the tool is for.
+
+use crate::archive::{ArchiveError, ArchiveReader, ArchiveStream, ArchivedMessage, Topic};
+use serde::{Serialize, Serializer};
+use serde_json::Value;
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::{self, Write as _};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// How far apart two numbers may be: `a` and `b` differ when
+/// |a − b| > atol + rtol·|b|. The default (both zero) is exact equality.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Tolerance {
+    /// Relative tolerance, on |b|.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+impl Tolerance {
+    /// Whether `a` and `b` differ beyond this tolerance.
+    pub fn exceeded(&self, a: f64, b: f64) -> bool {
+        (a - b).abs() > self.atol + self.rtol * b.abs()
+    }
+
+    /// Whether this is exact equality.
+    pub fn is_exact(&self) -> bool {
+        self.rtol == 0.0 && self.atol == 0.0
+    }
+}
+
+impl fmt::Display for Tolerance {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_exact() {
+            write!(f, "exact")
+        } else {
+            write!(f, "rtol {:e}, atol {:e}", self.rtol, self.atol)
+        }
+    }
+}
+
+/// What to compare, and how closely.
+#[derive(Debug, Clone, Default)]
+pub struct DiffOptions {
+    /// The tolerance of every topic without an override.
+    pub tolerance: Tolerance,
+    /// Per-topic overrides.
+    pub per_topic: BTreeMap<Topic, Tolerance>,
+    /// Compare only these topics (default: every topic in either file).
+    pub topics: Option<BTreeSet<Topic>>,
+}
+
+impl DiffOptions {
+    /// The tolerance on `topic` (an MCAP topic, e.g. `/gear`).
+    pub fn tolerance_for(&self, topic: &str) -> Tolerance {
+        Topic::from_name(topic)
+            .and_then(|t| self.per_topic.get(&t).copied())
+            .unwrap_or(self.tolerance)
+    }
+
+    fn wants(&self, topic: &str) -> bool {
+        match &self.topics {
+            None => true,
+            Some(set) => Topic::from_name(topic).is_some_and(|t| set.contains(&t)),
+        }
+    }
+}
+
+/// A tolerance value as given on the command line: finite and ≥ 0.
+pub fn parse_tolerance_value(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number"))?;
+    if !v.is_finite() || v < 0.0 {
+        return Err(format!("{s} must be finite and ≥ 0"));
+    }
+    Ok(v)
+}
+
+/// A per-topic override `TOPIC=RTOL` or `TOPIC=RTOL:ATOL` (e.g.
+/// `/free_surface=1e-9` or `free_surface=1e-9:1e-12`); without an ATOL the
+/// topic keeps `default_atol`.
+pub fn parse_topic_tolerance(spec: &str, default_atol: f64) -> Result<(Topic, Tolerance), String> {
+    let (name, value) = spec
+        .split_once('=')
+        .ok_or_else(|| format!("{spec:?}: expected TOPIC=RTOL or TOPIC=RTOL:ATOL"))?;
+    let topic = Topic::from_name(name.trim()).ok_or_else(|| {
+        format!(
+            "{spec:?}: unknown topic {:?} (known: {})",
+            name.trim(),
+            known_topics()
+        )
+    })?;
+    let (rtol, atol) = match value.split_once(':') {
+        Some((r, a)) => (r, Some(a)),
+        None => (value, None),
+    };
+    let rtol = parse_tolerance_value(rtol).map_err(|e| format!("{spec:?}: rtol {e}"))?;
+    let atol = match atol {
+        Some(a) => parse_tolerance_value(a).map_err(|e| format!("{spec:?}: atol {e}"))?,
+        None => default_atol,
+    };
+    Ok((topic, Tolerance { rtol, atol }))
+}
+
+/// The topic of a `--topics` entry (with or without the leading `/`).
+pub fn parse_topic(name: &str) -> Result<Topic, String> {
+    Topic::from_name(name.trim()).ok_or_else(|| {
+        format!(
+            "unknown topic {:?} (known: {})",
+            name.trim(),
+            known_topics()
+        )
+    })
+}
+
+fn known_topics() -> String {
+    Topic::ALL.map(Topic::name).join(", ")
+}
+
+/// How two runs, or one topic of them, compare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// Every compared value equal, nothing only on one side.
+    Identical,
+    /// Every difference within the tolerance.
+    Equal,
+    /// Something differs beyond the tolerance (see the report).
+    Different,
+    /// A selected topic in neither file: nothing to compare.
+    Absent,
+}
+
+/// One file of the comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSide {
+    /// The file.
+    pub path: PathBuf,
+    /// Its size (bytes).
+    pub bytes: u64,
+    /// Crate version of the build that wrote it.
+    pub version: String,
+    /// Git commit of that build.
+    pub commit: String,
+    /// Whether that build's tree was dirty.
+    pub dirty: bool,
+    /// Δt (s).
+    pub dt: f64,
+    /// How the run ended (`completed`, `interrupted`, `diverged`), from /summary.
+    pub end: Option<String>,
+    /// Steps done, from /summary.
+    pub steps_done: Option<u64>,
+    /// Steps planned, from /summary.
+    pub steps_planned: Option<u64>,
+    /// Whether the attached configuration hashes to the metadata's `config_sha256`.
+    pub config_hash_matches: bool,
+    /// Its topics (MCAP channels).
+    pub topics: Vec<String>,
+}
+
+/// A metadata entry (build or run) that differs.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct MetadataChange {
+    /// Metadata key, e.g. `git_commit`.
+    pub key: String,
+    /// Value in the first file (absent: `None`).
+    pub a: Option<String>,
+    /// Value in the second file.
+    pub b: Option<String>,
+}
+
+/// A configuration key whose value differs.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ConfigChange {
+    /// JSON path, e.g. `floating_beam.bending_stiffness`.
+    pub key: String,
+    /// Value in the first file (absent: `None`).
+    pub a: Option<Value>,
+    /// Value in the second file.
+    pub b: Option<Value>,
+}
+
+/// Messages of a topic present in only one file.
+#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+pub struct Span {
+    /// How many.
+    pub messages: u64,
+    /// First log time (s).
+    pub first: Option<f64>,
+    /// Last log time (s).
+    pub last: Option<f64>,
+}
+
+impl Span {
+    fn add(&mut self, t: f64) {
+        self.messages += 1;
+        self.first.get_or_insert(t);
+        self.last = Some(t);
+    }
+}
+
+/// The largest difference of a kind (absolute or relative) on a topic.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Extreme {
+    /// The difference: |a − b|, or |a − b| / |b| (infinite, written
+    /// `"inf"`, where b = 0 and a ≠ 0).
+    #[serde(serialize_with = "finite_or_inf")]
+    pub value: f64,
+    /// Field path, e.g. `/free_surface.eta[1734]`.
+    pub field: String,
+    /// Log time (s).
+    pub t: f64,
+    /// Value in the first file.
+    pub a: f64,
+    /// Value in the second file.
+    pub b: f64,
+}
+
+fn finite_or_inf<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_f64(*v)
+    } else {
+        s.serialize_str("inf")
+    }
+}
+
+/// What kind of difference a [`Location`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiffKind {
+    /// Two numbers beyond the tolerance.
+    Value,
+    /// Array lengths differ.
+    Shape,
+    /// Non-numeric values (or types) differ.
+    Change,
+    /// A field only in the first file.
+    OnlyInA,
+    /// A field only in the second file.
+    OnlyInB,
+}
+
+/// Where a difference occurs.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Location {
+    /// Log time (s).
+    pub t: f64,
+    /// Field path.
+    pub field: String,
+    /// What differs.
+    pub kind: DiffKind,
+    /// The first file's value (for a shape change, its length).
+    pub a: Value,
+    /// The second file's value.
+    pub b: Value,
+}
+
+/// An array field whose length differs.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ShapeChange {
+    /// Field path, e.g. `/pressure.total`.
+    pub field: String,
+    /// Length in the first file.
+    pub a: usize,
+    /// Length in the second file.
+    pub b: usize,
+    /// Compared messages with this change.
+    pub messages: u64,
+    /// First log time (s).
+    pub first: f64,
+}
+
+/// A non-numeric field (string, boolean, null, or a type mismatch) whose
+/// values differ.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ValueChange {
+    /// Field path, e.g. `/summary.end`.
+    pub field: String,
+    /// Compared messages with a change here.
+    pub messages: u64,
+    /// First log time (s).
+    pub first: f64,
+    /// The first file's value at that time.
+    pub a: Value,
+    /// The second file's value.
+    pub b: Value,
+}
+
+/// How one topic compares.
+#[derive(Debug, Clone, Serialize)]
+pub struct TopicDiff {
+    /// MCAP topic, e.g. `/gear`.
+    pub topic: String,
+    /// Whether the first file has it.
+    pub in_a: bool,
+    /// Whether the second file has it.
+    pub in_b: bool,
+    /// The tolerance applied.
+    pub tolerance: Tolerance,
+    /// Message pairs compared (same log time; /summary: the one of each).
+    pub compared: u64,
+    /// Messages only in the first file (no message at that log time in the second).
+    pub only_in_a: Span,
+    /// Messages only in the second file.
+    pub only_in_b: Span,
+    /// Compared pairs with at least one difference beyond the tolerance.
+    pub messages_over: u64,
+    /// Numbers compared one by one (a pair of messages with the same text
+    /// is equal as a whole and not counted here).
+    pub values_compared: u64,
+    /// Numbers beyond the tolerance.
+    pub values_over: u64,
+    /// The largest |a − b|, if any number differs.
+    pub max_abs: Option<Extreme>,
+    /// The largest |a − b| / |b|, if any number differs.
+    pub max_rel: Option<Extreme>,
+    /// The first difference beyond the tolerance in time (then field order).
+    pub first_over: Option<Location>,
+    /// Array fields whose length differs (not compared element by element).
+    pub shape_changes: Vec<ShapeChange>,
+    /// Non-numeric fields that differ.
+    pub value_changes: Vec<ValueChange>,
+    /// Fields only in the first file's messages.
+    pub fields_only_in_a: Vec<String>,
+    /// Fields only in the second file's messages.
+    pub fields_only_in_b: Vec<String>,
+    /// How the topic compares.
+    pub outcome: Outcome,
+}
+
+/// Log times of the two files.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Times {
+    /// Distinct log times with messages in both files (compared).
+    pub common: u64,
+    /// Distinct log times with messages only in the first file.
+    pub only_in_a: u64,
+    /// Distinct log times with messages only in the second file.
+    pub only_in_b: u64,
+    /// First common log time (s).
+    pub first_common: Option<f64>,
+    /// Last common log time (s).
+    pub last_common: Option<f64>,
+    /// Whether the runs' Δt differ.
+    pub dt_differs: bool,
+}
+
+/// The whole comparison (`landing-fsi diff`; `--json` writes this).
+#[derive(Debug, Clone, Serialize)]
+pub struct DiffReport {
+    /// The first file.
+    pub a: RunSide,
+    /// The second file.
+    pub b: RunSide,
+    /// Build entries that differ (version, commit, dirty, rustc, target).
+    pub build: Vec<MetadataChange>,
+    /// Configuration keys whose values differ.
+    pub config: Vec<ConfigChange>,
+    /// Other metadata entries that differ (archive options, sizes).
+    pub metadata: Vec<MetadataChange>,
+    /// The default tolerance.
+    pub tolerance: Tolerance,
+    /// Per-topic overrides.
+    pub topic_tolerances: BTreeMap<String, Tolerance>,
+    /// Log times compared.
+    pub times: Times,
+    /// Per topic, in channel order.
+    pub topics: Vec<TopicDiff>,
+    /// The first difference beyond the tolerance over all topics.
+    pub first_over: Option<Location>,
+    /// The largest relative difference over all topics.
+    pub worst: Option<Extreme>,
+    /// How the runs compare.
+    pub outcome: Outcome,
+    /// One line: the outcome and why.
+    pub verdict: String,
+}
+
+impl DiffReport {
+    /// Whether the runs differ beyond the tolerance.
+    pub fn differs(&self) -> bool {
+        self.outcome == Outcome::Different
+    }
+}
+
+/// Compare the archives `a` and `b`.
+///
+/// Refuses (with [`ArchiveError`]'s message naming the file) a file that is
+/// missing, not MCAP, truncated, not a landing-fsi archive or damaged.
+pub fn diff(a: &Path, b: &Path, options: &DiffOptions) -> Result<DiffReport, ArchiveError> {
+    let side_a = Side::open(a)?;
+    let side_b = Side::open(b)?;
+    let sa = ArchiveStream::open(a)?;
+    let sb = ArchiveStream::open(b)?;
+    compare(side_a, side_b, sa, sb, options)
+}
+
+/// What a file says about its run, from its summary section.
+struct Side {
+    info: RunSide,
+    metadata: BTreeMap<String, String>,
+    config: Value,
+    dt_ns: Option<u64>,
+}
+
+impl Side {
+    fn open(path: &Path) -> Result<Side, ArchiveError> {
+        let r = ArchiveReader::open(path)?;
+        let json = r.config_json()?;
+        let config_hash_matches = r.metadata().get("config_sha256").map(String::as_str)
+            == Some(crate::archive::sha256_hex(&json).as_str());
+        let config: Value = serde_json::from_slice(&json)
+            .map_err(|e| ArchiveError::Corrupt(path.to_path_buf(), format!("config.json: {e}")))?;
+        let summary = r.run_summary()?;
+        let metadata = r.metadata().clone();
+        let get = |k: &str| metadata.get(k).cloned().unwrap_or_default();
+        let dt_ns = metadata.get("dt_ns").and_then(|v| v.parse().ok());
+        let dt = metadata
+            .get("dt")
+            .and_then(|v| v.parse().ok())
+            .or_else(|| config["time"]["step"].as_f64())
+            .unwrap_or(f64::NAN);
+        let mut topics: Vec<(u16, String)> = r
+            .summary()
+            .channels
+            .iter()
+            .map(|(id, c)| (*id, c.topic.clone()))
+            .collect();
+        topics.sort();
+        let field = |k: &str| summary.as_ref().and_then(|s| s.get(k).cloned());
+        let info = RunSide {
+            path: path.to_path_buf(),
+            bytes: r.bytes().len() as u64,
+            version: get("crate_version"),
+            commit: get("git_commit"),
+            dirty: get("git_dirty") == "true",
+            dt,
+            end: field("end").and_then(|v| v.as_str().map(str::to_string)),
+            steps_done: field("steps_done").and_then(|v| v.as_u64()),
+            steps_planned: field("steps_planned").and_then(|v| v.as_u64()),
+            config_hash_matches,
+            topics: topics.into_iter().map(|(_, t)| t).collect(),
+        };
+        Ok(Side {
+            info,
+            metadata,
+            config,
+            dt_ns,
+        })
+    }
+}
+
+/// Build entries of the metadata record.
+const BUILD_KEYS: [&str; 5] = [
+    "crate_version",
+    "git_commit",
+    "git_dirty",
+    "rustc",
+    "target",
+];
+
+/// Metadata entries not compared as run metadata: the build (compared on
+/// its own) and what the config comparison already covers.
+const NOT_RUN_METADATA: [&str; 2] = ["config_sha256", "format_version"];
+
+fn metadata_changes<'k>(
+    a: &BTreeMap<String, String>,
+    b: &BTreeMap<String, String>,
+    keys: impl Iterator<Item = &'k String>,
+) -> Vec<MetadataChange> {
+    keys.filter_map(|k| {
+        let (x, y) = (a.get(k), b.get(k));
+        (x != y).then(|| MetadataChange {
+            key: k.clone(),
+            a: x.cloned(),
+            b: y.cloned(),
+        })
+    })
+    .collect()
+}
+
+/// Every leaf of the configurations whose value differs, by JSON path.
+fn config_changes(a: &Value, b: &Value, path: &mut String, out: &mut Vec<ConfigChange>) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let keys: BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+            for k in keys {
+                let len = path.len();
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(k);
+                match (x.get(k), y.get(k)) {
+                    (Some(p), Some(q)) => config_changes(p, q, path, out),
+                    (p, q) => out.push(ConfigChange {
+                        key: path.clone(),
+                        a: p.cloned(),
+                        b: q.cloned(),
+                    }),
+                }
+                path.truncate(len);
+            }
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                let len = path.len();
+                let _ = write!(path, "[{i}]");
+                config_changes(p, q, path, out);
+                path.truncate(len);
+            }
+        }
+        _ if a == b => {}
+        _ => out.push(ConfigChange {
+            key: path.clone(),
+            a: Some(a.clone()),
+            b: Some(b.clone()),
+        }),
+    }
+}
+
+/// Seconds of a log time.
+fn secs(ns: u64) -> f64 {
+    ns as f64 / 1e9
+}
+
+/// One file's messages in time order: the selected topics only, /summary
+/// set aside, one message of look-ahead.
+struct Source<R: Read> {
+    stream: ArchiveStream<R>,
+    peeked: Option<ArchivedMessage>,
+    last: u64,
+    summary: Option<ArchivedMessage>,
+}
+
+impl<R: Read> Source<R> {
+    fn new(stream: ArchiveStream<R>) -> Self {
+        Source {
+            stream,
+            peeked: None,
+            last: 0,
+            summary: None,
+        }
+    }
+
+    /// Log time of the next message, reading on as needed.
+    fn peek_time(&mut self, options: &DiffOptions) -> Result<Option<u64>, ArchiveError> {
+        while self.peeked.is_none() {
+            let Some(m) = self.stream.next() else {
+                return Ok(None);
+            };
+            let m = m?;
+            if m.log_time < self.last {
+                return Err(ArchiveError::Corrupt(
+                    self.stream.path().to_path_buf(),
+                    format!(
+                        "{} at t = {} s after a message at t = {} s: messages out of time order",
+                        m.topic,
+                        secs(m.log_time),
+                        secs(self.last)
+                    ),
+                ));
+            }
+            self.last = m.log_time;
+            if !options.wants(&m.topic) {
+                continue;
+            }
+            if m.topic == "/summary" {
+                self.summary = Some(m);
+                continue;
+            }
+            self.peeked = Some(m);
+        }
+        Ok(self.peeked.as_ref().map(|m| m.log_time))
+    }
+
+    /// Move every message at log time `t` into `out`.
+    fn take_group(
+        &mut self,
+        t: u64,
+        out: &mut Vec<ArchivedMessage>,
+        options: &DiffOptions,
+    ) -> Result<(), ArchiveError> {
+        while self.peek_time(options)? == Some(t) {
+            out.extend(self.peeked.take());
+        }
+        Ok(())
+    }
+}
+
+/// Distinct entries kept per topic for shape and value changes and fields
+/// only on one side (a bound on the report, not on what is counted).
+const KEEP: usize = 100;
+
+/// A field path as segments, formatted only when a difference is kept.
+#[derive(Clone, Copy)]
+enum Seg<'v> {
+    Key(&'v str),
+    Index(usize),
+}
+
+fn format_path(topic: &str, segs: &[Seg<'_>]) -> String {
+    let mut s = String::from(topic);
+    for seg in segs {
+        match seg {
+            Seg::Key(k) => {
+                s.push('.');
+                s.push_str(k);
+            }
+            Seg::Index(i) => {
+                let _ = write!(s, "[{i}]");
+            }
+        }
+    }
+    s
+}
+
+/// Running comparison of one topic.
+struct TopicState {
+    topic: String,
+    in_a: bool,
+    in_b: bool,
+    tolerance: Tolerance,
+    compared: u64,
+    only_in_a: Span,
+    only_in_b: Span,
+    messages_over: u64,
+    values_compared: u64,
+    values_over: u64,
+    max_abs: Option<Extreme>,
+    max_rel: Option<Extreme>,
+    first_over: Option<Location>,
+    shapes: BTreeMap<(String, usize, usize), (u64, f64)>,
+    changes: BTreeMap<String, ValueChange>,
+    only_fields_a: BTreeSet<String>,
+    only_fields_b: BTreeSet<String>,
+}
+
+impl TopicState {
+    fn new(topic: &str, in_a: bool, in_b: bool, tolerance: Tolerance) -> Self {
+        TopicState {
+            topic: topic.to_string(),
+            in_a,
+            in_b,
+            tolerance,
+            compared: 0,
+            only_in_a: Span::default(),
+            only_in_b: Span::default(),
+            messages_over: 0,
+            values_compared: 0,
+            values_over: 0,
+            max_abs: None,
+            max_rel: None,
+            first_over: None,
+            shapes: BTreeMap::new(),
+            changes: BTreeMap::new(),
+            only_fields_a: BTreeSet::new(),
+            only_fields_b: BTreeSet::new(),
+        }
+    }
+
+    /// Compare one pair of messages, parsed, at log time `t_ns`.
+    fn compare(&mut self, t_ns: u64, va: &Value, vb: &Value) {
+        self.compared += 1;
+        let mut w = Walker {
+            state: self,
+            t: secs(t_ns),
+            segs: Vec::with_capacity(8),
+            over: false,
+        };
+        let per_step = w.state.topic != "/summary";
+        match (va, vb) {
+            (Value::Object(x), Value::Object(y)) if per_step => {
+                let skip = |k: &str| k == "t" || k == "step";
+                w.object(
+                    x.iter().filter(|(k, _)| !skip(k)),
+                    y.iter().filter(|(k, _)| !skip(k)),
+                    x,
+                    y,
+                );
+            }
+            _ => w.walk(va, vb),
+        }
+        if w.over {
+            self.messages_over += 1;
+        }
+    }
+
+    fn finish(self) -> TopicDiff {
+        let shape_changes: Vec<ShapeChange> = self
+            .shapes
+            .into_iter()
+            .map(|((field, a, b), (messages, first))| ShapeChange {
+                field,
+                a,
+                b,
+                messages,
+                first,
+            })
+            .collect();
+        let value_changes: Vec<ValueChange> = self.changes.into_values().collect();
+        let outcome = if !self.in_a && !self.in_b {
+            Outcome::Absent
+        } else if self.messages_over > 0
+            || self.only_in_a.messages > 0
+            || self.only_in_b.messages > 0
+            || self.in_a != self.in_b
+        {
+            Outcome::Different
+        } else if self.max_abs.is_some() {
+            Outcome::Equal
+        } else {
+            Outcome::Identical
+        };
+        TopicDiff {
+            topic: self.topic,
+            in_a: self.in_a,
+            in_b: self.in_b,
+            tolerance: self.tolerance,
+            compared: self.compared,
+            only_in_a: self.only_in_a,
+            only_in_b: self.only_in_b,
+            messages_over: self.messages_over,
+            values_compared: self.values_compared,
+            values_over: self.values_over,
+            max_abs: self.max_abs,
+            max_rel: self.max_rel,
+            first_over: self.first_over,
+            shape_changes,
+            value_changes,
+            fields_only_in_a: self.only_fields_a.into_iter().collect(),
+            fields_only_in_b: self.only_fields_b.into_iter().collect(),
+            outcome,
+        }
+    }
+}
+
+/// Walks two JSON values of one message pair side by side.
+struct Walker<'s, 'v> {
+    state: &'s mut TopicState,
+    t: f64,
+    segs: Vec<Seg<'v>>,
+    /// Something in this message differs beyond the tolerance.
+    over: bool,
+}
+
+impl<'v> Walker<'_, 'v> {
+    fn path(&self) -> String {
+        format_path(&self.state.topic, &self.segs)
+    }
+
+    fn mark(&mut self, kind: DiffKind, a: impl FnOnce() -> Value, b: impl FnOnce() -> Value) {
+        self.over = true;
+        if self.state.first_over.is_none() {
+            self.state.first_over = Some(Location {
+                t: self.t,
+                field: self.path(),
+                kind,
+                a: a(),
+                b: b(),
+            });
+        }
+    }
+
+    fn walk(&mut self, a: &'v Value, b: &'v Value) {
+        match (a, b) {
+            (Value::Number(x), Value::Number(y)) => {
+                // Every JSON number of these archives is an f64 (integers
+                // are small counts and indices).
+                let (x, y) = (
+                    x.as_f64().unwrap_or(f64::NAN),
+                    y.as_f64().unwrap_or(f64::NAN),
+                );
+                self.number(x, y);
+            }
+            (Value::Array(x), Value::Array(y)) => {
+                if x.len() != y.len() {
+                    self.shape(x.len(), y.len());
+                    return;
+                }
+                for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                    self.segs.push(Seg::Index(i));
+                    self.walk(p, q);
+                    self.segs.pop();
+                }
+            }
+            (Value::Object(x), Value::Object(y)) => self.object(x.iter(), y.iter(), x, y),
+            _ if a == b => {}
+            _ => self.change(a, b),
+        }
+    }
+
+    /// Compare the entries `xs` of object `x` with `ys` of `y`.
+    fn object(
+        &mut self,
+        xs: impl Iterator<Item = (&'v String, &'v Value)>,
+        ys: impl Iterator<Item = (&'v String, &'v Value)>,
+        x: &'v serde_json::Map<String, Value>,
+        y: &'v serde_json::Map<String, Value>,
+    ) {
+        for (k, p) in xs {
+            self.segs.push(Seg::Key(k));
+            match y.get(k) {
+                Some(q) => self.walk(p, q),
+                None => self.only_field(true, p),
+            }
+            self.segs.pop();
+        }
+        for (k, q) in ys {
+            if !x.contains_key(k) {
+                self.segs.push(Seg::Key(k));
+                self.only_field(false, q);
+                self.segs.pop();
+            }
+        }
+    }
+
+    fn number(&mut self, a: f64, b: f64) {
+        let s = &mut *self.state;
+        s.values_compared += 1;
+        if a == b {
+            return;
+        }
+        let d = (a - b).abs();
+        let rel = if b != 0.0 { d / b.abs() } else { f64::INFINITY };
+        if s.max_abs.as_ref().is_none_or(|m| d > m.value) {
+            s.max_abs = Some(Extreme {
+                value: d,
+                field: format_path(&s.topic, &self.segs),
+                t: self.t,
+                a,
+                b,
+            });
+        }
+        if s.max_rel.as_ref().is_none_or(|m| rel > m.value) {
+            s.max_rel = Some(Extreme {
+                value: rel,
+                field: format_path(&s.topic, &self.segs),
+                t: self.t,
+                a,
+                b,
+            });
+        }
+        if s.tolerance.exceeded(a, b) {
+            s.values_over += 1;
+            self.mark(DiffKind::Value, || num(a), || num(b));
+        }
+    }
+
+    fn shape(&mut self, a: usize, b: usize) {
+        let field = self.path();
+        let t = self.t;
+        let shapes = &mut self.state.shapes;
+        let key = (field, a, b);
+        if let Some(e) = shapes.get_mut(&key) {
+            e.0 += 1;
+        } else if shapes.len() < KEEP {
+            shapes.insert(key, (1, t));
+        }
+        self.mark(DiffKind::Shape, || a.into(), || b.into());
+    }
+
+    fn change(&mut self, a: &Value, b: &Value) {
+        let field = self.path();
+        let t = self.t;
+        let changes = &mut self.state.changes;
+        if let Some(e) = changes.get_mut(&field) {
+            e.messages += 1;
+        } else if changes.len() < KEEP {
+            changes.insert(
+                field.clone(),
+                ValueChange {
+                    field,
+                    messages: 1,
+                    first: t,
+                    a: a.clone(),
+                    b: b.clone(),
+                },
+            );
+        }
+        self.mark(DiffKind::Change, || a.clone(), || b.clone());
+    }
+
+    fn only_field(&mut self, in_a: bool, v: &Value) {
+        let field = self.path();
+        let set = if in_a {
+            &mut self.state.only_fields_a
+        } else {
+            &mut self.state.only_fields_b
+        };
+        if set.len() < KEEP {
+            set.insert(field);
+        }
+        let (a, b) = if in_a {
+            (v.clone(), Value::Null)
+        } else {
+            (Value::Null, v.clone())
+        };
+        let kind = if in_a {
+            DiffKind::OnlyInA
+        } else {
+            DiffKind::OnlyInB
+        };
+        self.mark(kind, || a, || b);
+    }
+}
+
+fn num(x: f64) -> Value {
+    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
+}
+
+/// Compare two opened files: their run facts, then their message streams.
+fn compare<R: Read, S: Read>(
+    a: Side,
+    b: Side,
+    stream_a: ArchiveStream<R>,
+    stream_b: ArchiveStream<S>,
+    options: &DiffOptions,
+) -> Result<DiffReport, ArchiveError> {
+    let build_keys: Vec<String> = BUILD_KEYS.iter().map(|k| k.to_string()).collect();
+    let build = metadata_changes(&a.metadata, &b.metadata, build_keys.iter());
+    let other: BTreeSet<&String> = a
+        .metadata
+        .keys()
+        .chain(b.metadata.keys())
+        .filter(|k| !BUILD_KEYS.contains(&k.as_str()) && !NOT_RUN_METADATA.contains(&k.as_str()))
+        .collect();
+    let metadata = metadata_changes(&a.metadata, &b.metadata, other.into_iter());
+    let mut config = Vec::new();
+    config_changes(&a.config, &b.config, &mut String::new(), &mut config);
+
+    // Topics: every one in either file (or the selection), channel order.
+    let in_a: BTreeSet<&str> = a.info.topics.iter().map(String::as_str).collect();
+    let in_b: BTreeSet<&str> = b.info.topics.iter().map(String::as_str).collect();
+    let mut names: Vec<String> = Vec::new();
+    for t in Topic::ALL {
+        let p = t.path();
+        let selected = options.topics.as_ref().is_some_and(|s| s.contains(&t));
+        if selected
+            || (options.wants(&p) && (in_a.contains(p.as_str()) || in_b.contains(p.as_str())))
+        {
+            names.push(p);
+        }
+    }
+    for t in in_a.union(&in_b) {
+        if Topic::from_name(t).is_none() && options.topics.is_none() {
+            names.push(t.to_string());
+        }
+    }
+    let mut states: BTreeMap<String, TopicState> = names
+        .iter()
+        .map(|n| {
+            (
+                n.clone(),
+                TopicState::new(
+                    n,
+                    in_a.contains(n.as_str()),
+                    in_b.contains(n.as_str()),
+                    options.tolerance_for(n),
+                ),
+            )
+        })
+        .collect();
+
+    let paths = (a.info.path.as_path(), b.info.path.as_path());
+    let mut times = Times {
+        dt_differs: a.dt_ns != b.dt_ns,
+        ..Times::default()
+    };
+    let mut sa = Source::new(stream_a);
+    let mut sb = Source::new(stream_b);
+    let (mut ga, mut gb): (Vec<ArchivedMessage>, Vec<ArchivedMessage>) = (Vec::new(), Vec::new());
+    let mut used: Vec<bool> = Vec::new();
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    loop {
+        let ta = sa.peek_time(options)?;
+        let tb = sb.peek_time(options)?;
+        let t = match (ta, tb) {
+            (None, None) => break,
+            (Some(x), None) => x,
+            (None, Some(y)) => y,
+            (Some(x), Some(y)) => x.min(y),
+        };
+        ga.clear();
+        gb.clear();
+        if ta == Some(t) {
+            sa.take_group(t, &mut ga, options)?;
+        }
+        if tb == Some(t) {
+            sb.take_group(t, &mut gb, options)?;
+        }
+        let ts = secs(t);
+        match (ga.is_empty(), gb.is_empty()) {
+            (false, false) => {
+                times.common += 1;
+                times.first_common.get_or_insert(ts);
+                times.last_common = Some(ts);
+            }
+            (false, true) => times.only_in_a += 1,
+            _ => times.only_in_b += 1,
+        }
+        used.clear();
+        used.resize(gb.len(), false);
+        pairs.clear();
+        for (i, ma) in ga.iter().enumerate() {
+            let partner = gb
+                .iter()
+                .enumerate()
+                .position(|(j, mb)| !used[j] && mb.topic == ma.topic);
+            match partner {
+                Some(j) => {
+                    used[j] = true;
+                    pairs.push((i, j));
+                }
+                None => state_of(&mut states, &ma.topic, &in_a, &in_b, options)
+                    .only_in_a
+                    .add(ts),
+            }
+        }
+        for (j, mb) in gb.iter().enumerate() {
+            if !used[j] {
+                state_of(&mut states, &mb.topic, &in_a, &in_b, options)
+                    .only_in_b
+                    .add(ts);
+            }
+        }
+        compare_pairs(
+            t,
+            &ga,
+            &gb,
+            &pairs,
+            &mut states,
+            paths,
+            (&in_a, &in_b),
+            options,
+        )?;
+    }
+    // The once-per-run /summary: matched whatever its time.
+    match (sa.summary.take(), sb.summary.take()) {
+        (Some(x), Some(y)) => compare_pairs(
+            x.log_time,
+            std::slice::from_ref(&x),
+            std::slice::from_ref(&y),
+            &[(0, 0)],
+            &mut states,
+            paths,
+            (&in_a, &in_b),
+            options,
+        )?,
+        (Some(x), None) => state_of(&mut states, &x.topic, &in_a, &in_b, options)
+            .only_in_a
+            .add(secs(x.log_time)),
+        (None, Some(y)) => state_of(&mut states, &y.topic, &in_a, &in_b, options)
+            .only_in_b
+            .add(secs(y.log_time)),
+        (None, None) => {}
+    }
+
+    let mut topics: Vec<TopicDiff> = Vec::new();
+    for n in &names {
+        if let Some(s) = states.remove(n) {
+            topics.push(s.finish());
+        }
+    }
+    topics.extend(states.into_values().map(TopicState::finish));
+
+    let first_over = topics
+        .iter()
+        .filter_map(|t| t.first_over.as_ref())
+        .fold(None::<&Location>, |best, l| match best {
+            Some(b) if b.t <= l.t => Some(b),
+            _ => Some(l),
+        })
+        .cloned();
+    let worst = topics
+        .iter()
+        .filter_map(|t| t.max_rel.as_ref())
+        .fold(None::<&Extreme>, |best, e| match best {
+            Some(b) if b.value >= e.value => Some(b),
+            _ => Some(e),
+        })
+        .cloned();
+    let outcome = if topics.iter().any(|t| t.outcome == Outcome::Different) {
+        Outcome::Different
+    } else if topics.iter().any(|t| t.outcome == Outcome::Equal) {
+        Outcome::Equal
+    } else {
+        Outcome::Identical
+    };
+    let mut report = DiffReport {
+        a: a.info,
+        b: b.info,
+        build,
+        config,
+        metadata,
+        tolerance: options.tolerance,
+        topic_tolerances: options
+            .per_topic
+            .iter()
+            .map(|(t, tol)| (t.path(), *tol))
+            .collect(),
+        times,
+        topics,
+        first_over,
+        worst,
+        outcome,
+        verdict: String::new(),
+    };
+    report.verdict = verdict(&report);
+    Ok(report)
+}
+
+/// Above this many bytes of differing messages at one time, the two sides
+/// are parsed in parallel (below it, handing work to another thread costs
+/// more than it saves).
+const PARALLEL_PARSE: usize = 64 << 10;
+
+/// Compare the message pairs `(i, j)` of `ga[i]` and `gb[j]` at log time
+/// `t`: pairs with the same text are equal as a whole; the others are
+/// parsed (each side on its own thread when large) and walked.
+#[allow(clippy::too_many_arguments)]
+fn compare_pairs(
+    t: u64,
+    ga: &[ArchivedMessage],
+    gb: &[ArchivedMessage],
+    pairs: &[(usize, usize)],
+    states: &mut BTreeMap<String, TopicState>,
+    paths: (&Path, &Path),
+    topics: (&BTreeSet<&str>, &BTreeSet<&str>),
+    options: &DiffOptions,
+) -> Result<(), ArchiveError> {
+    let mut differing: Vec<(usize, usize)> = Vec::with_capacity(pairs.len());
+    let mut bytes = 0;
+    for &(i, j) in pairs {
+        if ga[i].data == gb[j].data {
+            state_of(states, &ga[i].topic, topics.0, topics.1, options).compared += 1;
+        } else {
+            bytes += ga[i].data.len() + gb[j].data.len();
+            differing.push((i, j));
+        }
+    }
+    if differing.is_empty() {
+        return Ok(());
+    }
+    let parse = |g: &[ArchivedMessage], pick: fn(&(usize, usize)) -> usize, path: &Path| {
+        differing
+            .iter()
+            .map(|k| {
+                let m = &g[pick(k)];
+                serde_json::from_slice::<Value>(&m.data).map_err(|e| {
+                    ArchiveError::Corrupt(
+                        path.to_path_buf(),
+                        format!("{} at t = {} s: not JSON ({e})", m.topic, secs(m.log_time)),
+                    )
+                })
+            })
+            .collect::<Result<Vec<Value>, ArchiveError>>()
+    };
+    let side_a = || parse(ga, |k| k.0, paths.0);
+    let side_b = || parse(gb, |k| k.1, paths.1);
+    let (va, vb) = if bytes > PARALLEL_PARSE {
+        rayon::join(side_a, side_b)
+    } else {
+        (side_a(), side_b())
+    };
+    let (va, vb) = (va?, vb?);
+    for (k, &(i, _)) in differing.iter().enumerate() {
+        state_of(states, &ga[i].topic, topics.0, topics.1, options).compare(t, &va[k], &vb[k]);
+    }
+    Ok(())
+}
+
+/// The state of `topic`, created for a topic the channel list did not name.
+fn state_of<'m>(
+    states: &'m mut BTreeMap<String, TopicState>,
+    topic: &str,
+    in_a: &BTreeSet<&str>,
+    in_b: &BTreeSet<&str>,
+    options: &DiffOptions,
+) -> &'m mut TopicState {
+    if !states.contains_key(topic) {
+        states.insert(
+            topic.to_string(),
+            TopicState::new(
+                topic,
+                in_a.contains(topic),
+                in_b.contains(topic),
+                options.tolerance_for(topic),
+            ),
+        );
+    }
+    states.get_mut(topic).expect("just inserted")
+}
+
+fn plural(n: u64, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+fn verdict(r: &DiffReport) -> String {
+    let compared: u64 = r.topics.iter().map(|t| t.compared).sum();
+    let topics = r
+        .topics
+        .iter()
+        .filter(|t| t.outcome != Outcome::Absent)
+        .count() as u64;
+    let mut context: Vec<String> = Vec::new();
+    if !r.config.is_empty() {
+        context.push(format!(
+            "the configs differ in {}",
+            plural(r.config.len() as u64, "key", "keys")
+        ));
+    }
+    if !r.build.is_empty() {
+        context.push("the builds differ".into());
+    }
+    let builds = if context.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", context.join("; "))
+    };
+    match r.outcome {
+        Outcome::Identical | Outcome::Absent if compared == 0 => {
+            let absent: Vec<&str> = r
+                .topics
+                .iter()
+                .filter(|t| t.outcome == Outcome::Absent)
+                .map(|t| t.topic.as_str())
+                .collect();
+            let mut s = String::from("nothing compared: no message on a selected topic");
+            if !absent.is_empty() {
+                let _ = write!(s, " ({} in neither file)", absent.join(", "));
+            }
+            s + &builds
+        }
+        Outcome::Identical | Outcome::Absent => format!(
+            "identical: {} on {} compared, every value equal{builds}",
+            plural(compared, "message", "messages"),
+            plural(topics, "topic", "topics"),
+        ),
+        Outcome::Equal => {
+            let mut s = format!(
+                "equal within tolerance: {} on {} compared",
+                plural(compared, "message", "messages"),
+                plural(topics, "topic", "topics"),
+            );
+            if let Some(w) = &r.worst {
+                let _ = write!(
+                    s,
+                    "; largest relative difference {} at {} (t = {} s)",
+                    fmt_rel(w.value),
+                    w.field,
+                    w.t
+                );
+            }
+            s + &builds
+        }
+        Outcome::Different => {
+            let mut why: Vec<String> = Vec::new();
+            let over: Vec<&TopicDiff> = r.topics.iter().filter(|t| t.messages_over > 0).collect();
+            if !over.is_empty() {
+                let mut s = format!(
+                    "{} over tolerance",
+                    plural(over.len() as u64, "topic", "topics")
+                );
+                if let Some(l) = &r.first_over {
+                    let _ = write!(s, ", first at t = {} s ({})", l.t, l.field);
+                }
+                why.push(s);
+            }
+            if let Some(w) = r.worst.as_ref().filter(|_| !over.is_empty()) {
+                why.push(format!(
+                    "worst {} (rel {}, t = {} s)",
+                    w.field,
+                    fmt_rel(w.value),
+                    w.t
+                ));
+            }
+            let shapes: Vec<&str> = r
+                .topics
+                .iter()
+                .filter(|t| !t.shape_changes.is_empty())
+                .map(|t| t.topic.as_str())
+                .collect();
+            if !shapes.is_empty() {
+                why.push(format!("shapes differ on {}", shapes.join(", ")));
+            }
+            let one_sided: Vec<String> = r
+                .topics
+                .iter()
+                .filter(|t| t.in_a != t.in_b)
+                .map(|t| format!("{} only in {}", t.topic, if t.in_a { "A" } else { "B" }))
+                .collect();
+            why.extend(one_sided);
+            let only_a: u64 = r
+                .topics
+                .iter()
+                .filter(|t| t.in_a == t.in_b)
+                .map(|t| t.only_in_a.messages)
+                .sum();
+            let only_b: u64 = r
+                .topics
+                .iter()
+                .filter(|t| t.in_a == t.in_b)
+                .map(|t| t.only_in_b.messages)
+                .sum();
+            if only_a + only_b > 0 {
+                why.push(format!(
+                    "{} only in A, {} only in B",
+                    plural(only_a, "message", "messages"),
+                    only_b
+                ));
+            }
+            for (side, name) in [(&r.a, "A"), (&r.b, "B")] {
+                if let Some(end) = side.end.as_deref().filter(|e| *e != "completed") {
+                    why.push(format!("{name} {end}"));
+                }
+            }
+            format!("different: {}{builds}", why.join("; "))
+        }
+    }
+}
+
+fn fmt_rel(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.3e}")
+    } else {
+        "inf".into()
+    }
+}
+
+fn short(commit: &str) -> &str {
+    commit.get(..12).unwrap_or(commit)
+}
+
+fn show(v: &Option<Value>) -> String {
+    match v {
+        None => "(absent)".into(),
+        Some(v) => v.to_string(),
+    }
+}
+
+fn show_str(v: &Option<String>) -> &str {
+    v.as_deref().unwrap_or("(absent)")
+}
+
+impl fmt::Display for DiffReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (name, s) in [("A", &self.a), ("B", &self.b)] {
+            write!(
+                f,
+                "{name}         {}: landing-fsi {} at {}{}, Δt = {} s",
+                s.path.display(),
+                s.version,
+                short(&s.commit),
+                if s.dirty { " (dirty)" } else { "" },
+                s.dt
+            )?;
+            match (&s.end, s.steps_done, s.steps_planned) {
+                (Some(end), Some(done), Some(planned)) => {
+                    write!(f, ", {end} after {done} of {planned} steps")?
+                }
+                _ => write!(f, ", no /summary")?,
+            }
+            if !s.config_hash_matches {
+                write!(f, "; its config.json DOES NOT match its config_sha256")?;
+            }
+            writeln!(f)?;
+        }
+        if self.build.is_empty() {
+            writeln!(f, "build     same")?;
+        } else {
+            writeln!(
+                f,
+                "build     {}",
+                plural(self.build.len() as u64, "entry differs", "entries differ")
+            )?;
+            for c in &self.build {
+                writeln!(
+                    f,
+                    "          {}: A {}, B {}",
+                    c.key,
+                    show_str(&c.a),
+                    show_str(&c.b)
+                )?;
+            }
+        }
+        if self.config.is_empty() {
+            writeln!(f, "config    same")?;
+        } else {
+            writeln!(
+                f,
+                "config    {}",
+                plural(self.config.len() as u64, "key differs", "keys differ")
+            )?;
+            for c in &self.config {
+                writeln!(f, "          {}: A {}, B {}", c.key, show(&c.a), show(&c.b))?;
+            }
+        }
+        for c in &self.metadata {
+            writeln!(
+                f,
+                "metadata  {}: A {}, B {}",
+                c.key,
+                show_str(&c.a),
+                show_str(&c.b)
+            )?;
+        }
+        write!(f, "tolerance {}", self.tolerance)?;
+        if self.tolerance.is_exact() {
+            write!(f, " (rtol 0, atol 0)")?;
+        }
+        for (t, tol) in &self.topic_tolerances {
+            write!(f, "; {t}: {tol}")?;
+        }
+        writeln!(f)?;
+        let t = &self.times;
+        write!(f, "times     ")?;
+        if t.dt_differs {
+            write!(
+                f,
+                "Δt differs (A {} s, B {} s): compared at the common log times; ",
+                self.a.dt, self.b.dt
+            )?;
+        }
+        write!(f, "{} common log times compared", t.common)?;
+        if let (Some(x), Some(y)) = (t.first_common, t.last_common) {
+            write!(f, " (t = {x} … {y} s)")?;
+        }
+        writeln!(f, "; {} only in A, {} only in B", t.only_in_a, t.only_in_b)?;
+        for td in &self.topics {
+            write_topic(f, td)?;
+        }
+        writeln!(f, "verdict   {}", self.verdict)
+    }
+}
+
+fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
+    write!(f, "{:<16}", t.topic)?;
+    match (t.in_a, t.in_b) {
+        (false, false) => return writeln!(f, " in neither file"),
+        (true, false) => write!(f, " only in A;")?,
+        (false, true) => write!(f, " only in B;")?,
+        _ => {}
+    }
+    write!(f, " {} compared", t.compared)?;
+    for (name, s) in [("A", &t.only_in_a), ("B", &t.only_in_b)] {
+        if s.messages > 0 {
+            write!(f, ", {} only in {name}", s.messages)?;
+            if let (Some(x), Some(y)) = (s.first, s.last) {
+                write!(f, " (t = {x} … {y} s)")?;
+            }
+        }
+    }
+    match t.outcome {
+        Outcome::Identical => return writeln!(f, ": identical"),
+        Outcome::Equal => writeln!(f, ": equal within tolerance ({})", t.tolerance)?,
+        _ if t.messages_over > 0 => writeln!(
+            f,
+            ": {} of {} over tolerance ({}; {})",
+            t.messages_over,
+            t.compared,
+            t.tolerance,
+            plural(t.values_over, "value", "values")
+        )?,
+        _ => writeln!(f)?,
+    }
+    for (name, e) in [("max abs", &t.max_abs), ("max rel", &t.max_rel)] {
+        if let Some(e) = e {
+            let v = if name == "max abs" {
+                format!("{:.3e}", e.value)
+            } else {
+                fmt_rel(e.value)
+            };
+            writeln!(
+                f,
+                "    {name}  {v} at {}, t = {} s (A {:?}, B {:?})",
+                e.field, e.t, e.a, e.b
+            )?;
+        }
+    }
+    if let Some(l) = &t.first_over {
+        let what = match l.kind {
+            DiffKind::Value => "",
+            DiffKind::Shape => "shape, ",
+            DiffKind::Change => "value change, ",
+            DiffKind::OnlyInA => "field only in A, ",
+            DiffKind::OnlyInB => "field only in B, ",
+        };
+        writeln!(
+            f,
+            "    first over tolerance at t = {} s: {} ({what}A {}, B {})",
+            l.t, l.field, l.a, l.b
+        )?;
+    }
+    for s in &t.shape_changes {
+        writeln!(
+            f,
+            "    shape    {}: {} values in A, {} in B ({} from t = {} s); not compared element by element",
+            s.field,
+            s.a,
+            s.b,
+            plural(s.messages, "message", "messages"),
+            s.first
+        )?;
+    }
+    for c in &t.value_changes {
+        writeln!(
+            f,
+            "    changed  {}: A {}, B {} (t = {} s; {})",
+            c.field,
+            c.a,
+            c.b,
+            c.first,
+            plural(c.messages, "message", "messages")
+        )?;
+    }
+    if !t.fields_only_in_a.is_empty() {
+        writeln!(f, "    fields only in A: {}", t.fields_only_in_a.join(", "))?;
+    }
+    if !t.fields_only_in_b.is_empty() {
+        writeln!(f, "    fields only in B: {}", t.fields_only_in_b.join(", "))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,400 @@
+//! Parameter sweeps: a base configuration and named variations, each run
+//! to its own archive, with an index of what changed and what came out.
+//!
+//! A sweep file:
+//! ```json
+//! { "base": "paper-7.2.json",
+//!   "cases": [ { "name": "stiff", "set": { "floating_beam.bending_stiffness": 4000 } } ],
+//!   "grid": { "gear.stiffness": [1e4, 2e4], "gear.damping": [5e3, 1e4] },
+//!   "archive": { "every": 1, "no_free_surface": false } }
+//! ```
+//! `base` is a configuration file (relative to the sweep file) or an inline
+//! configuration; `set` and `grid` address fields by dotted JSON paths. The
+//! grid's cases are the Cartesian product of its values, named by them.
+
+use crate::analysis::dominant_frequency;
+use crate::archive::{sha256_hex, ArchiveOptions, ArchiveReader, ArchiveWriter, Topic};
+use crate::observe::RunEnd;
+use crate::{Config, Model, Simulation};
+use anyhow::{anyhow, bail, Context};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// A sweep file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Editors' schema reference (ignored).
+    #[serde(rename = "$schema", default)]
+    pub schema: Option<String>,
+    /// Free text (ignored).
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The base configuration: a path (relative to the sweep file) or inline.
+    pub base: Value,
+    /// Named cases, each a set of changes to the base.
+    #[serde(default)]
+    pub cases: Vec<CaseSpec>,
+    /// Values per dotted path; every combination becomes a case.
+    #[serde(default)]
+    pub grid: BTreeMap<String, Vec<Value>>,
+    /// What each case archives.
+    #[serde(default)]
+    pub archive: SweepArchive,
+}
+
+/// One named case.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Case name: also its archive's file name (`NAME.mcap`).
+    pub name: String,
+    /// Dotted path → new value.
+    #[serde(default)]
+    pub set: BTreeMap<String, Value>,
+}
+
+/// Archive settings of a sweep's cases.
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SweepArchive {
+    /// Archive every N-th step (default 1).
+    #[serde(default)]
+    pub every: Option<usize>,
+    /// Leave out /free_surface.
+    #[serde(default)]
+    pub no_free_surface: bool,
+}
+
+/// How one case went.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Run now, completed.
+    Completed,
+    /// Its archive already existed for the same configuration.
+    Skipped,
+    /// Refused or failed; see `error`.
+    Failed,
+}
+
+/// A peak of a headline series.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Peak {
+    /// Value with its sign (paper scales).
+    pub value: f64,
+    /// When (s).
+    pub t: f64,
+}
+
+/// One line of the index.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct IndexEntry {
+    /// Case name.
+    pub case: String,
+    /// The changes to the base.
+    pub changes: BTreeMap<String, Value>,
+    /// Archive file name within the output folder.
+    pub archive: String,
+    /// How it went.
+    pub status: Status,
+    /// Why it failed.
+    pub error: Option<String>,
+    /// SHA-256 of the resolved configuration.
+    pub config_sha256: Option<String>,
+    /// Peak of each headline series (from /summary).
+    pub peaks: BTreeMap<String, Peak>,
+    /// Strongest 4–20 Hz peak of F_d over t ≥ 0.5 s (Hz).
+    pub fd_frequency: Option<f64>,
+    /// Same for F_i (Hz).
+    pub fi_frequency: Option<f64>,
+    /// Strongest 1–5 Hz peak of the mid-point pressure over the last
+    /// 40 % of the run (t ≥ 3 s for the paper's 5 s) (Hz).
+    pub p_mid_frequency: Option<f64>,
+}
+
+/// The cases of a sweep, each with its full configuration document.
+pub fn expand(spec: &SweepSpec, sweep_path: &Path) -> anyhow::Result<Vec<(CaseSpec, Value)>> {
+    let base = match &spec.base {
+        Value::String(p) => {
+            let path = sweep_path.parent().unwrap_or(Path::new(".")).join(p);
+            let text = std::fs::read_to_string(&path)
+                .with_context(|| format!("base: cannot read {}", path.display()))?;
+            serde_json::from_str(&text)
+                .with_context(|| format!("base: {} is not JSON", path.display()))?
+        }
+        v @ Value::Object(_) => v.clone(),
+        _ => bail!("base: must be a configuration file name or an inline configuration"),
+    };
+    let mut cases = spec.cases.clone();
+    let mut combos: Vec<BTreeMap<String, Value>> = vec![BTreeMap::new()];
+    for (key, values) in &spec.grid {
+        if values.is_empty() {
+            bail!("grid.{key}: needs at least one value");
+        }
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                values.iter().map(move |v| {
+                    let mut c = c.clone();
+                    c.insert(key.clone(), v.clone());
+                    c
+                })
+            })
+            .collect();
+    }
+    if !spec.grid.is_empty() {
+        for set in combos {
+            let name = set
+                .iter()
+                .map(|(k, v)| format!("{}={}", k.rsplit('.').next().unwrap_or(k), v))
+                .collect::<Vec<_>>()
+                .join(",");
+            cases.push(CaseSpec { name, set });
+        }
+    }
+    if cases.is_empty() {
+        bail!("the sweep has no cases (give `cases` or `grid`)");
+    }
+    let mut seen = std::collections::BTreeSet::new();
+    let mut out = Vec::new();
+    for case in cases {
+        if case.name.is_empty() || case.name.contains(['/', '\\']) || case.name.starts_with('.') {
+            bail!("case name {:?}: must be a plain file name", case.name);
+        }
+        if !seen.insert(case.name.clone()) {
+            bail!("case name {:?} appears twice", case.name);
+        }
+        let mut doc = base.clone();
+        for (path, v) in &case.set {
+            set_path(&mut doc, path, v.clone()).map_err(|e| anyhow!("case {}: {e}", case.name))?;
+        }
+        out.push((case, doc));
+    }
+    Ok(out)
+}
+
+/// Set the field at a dotted path; its parent object must exist.
+fn set_path(doc: &mut Value, path: &str, v: Value) -> Result<(), String> {
+    let mut keys: Vec<&str> = path.split('.').collect();
+    let last = keys.pop().ok_or("empty path")?;
+    let mut node = doc;
+    for k in keys {
+        node = node
+            .get_mut(k)
+            .ok_or_else(|| format!("{path}: no field {k:?} in the base configuration"))?;
+    }
+    let obj = node
+        .as_object_mut()
+        .ok_or_else(|| format!("{path}: its parent is not an object"))?;
+    obj.insert(last.to_string(), v);
+    Ok(())
+}
+
+/// Run a sweep into `dir` with `jobs` cases at once; writes `index.json`
+/// and `index.csv` there and returns the index (in case order).
+pub fn run(
+    sweep_path: &Path,
+    dir: &Path,
+    jobs: usize,
+    stop: &AtomicBool,
+) -> anyhow::Result<Vec<IndexEntry>> {
+    let text = std::fs::read_to_string(sweep_path)
+        .with_context(|| format!("cannot read {}", sweep_path.display()))?;
+    let spec: SweepSpec =
+        serde_json::from_str(&text).with_context(|| format!("{}", sweep_path.display()))?;
+    let cases = expand(&spec, sweep_path)?;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut options = ArchiveOptions {
+        every: spec.archive.every.unwrap_or(1).max(1),
+        ..ArchiveOptions::default()
+    };
+    if spec.archive.no_free_surface {
+        options.topics.remove(&Topic::FreeSurface);
+    }
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<IndexEntry>>> = Mutex::new(vec![None; cases.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..jobs.max(1).min(cases.len()) {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some((case, doc)) = cases.get(k) else {
+                    break;
+                };
+                let entry = run_case(case, doc, dir, &options, stop);
+                results.lock().expect("index lock")[k] = Some(entry);
+            });
+        }
+    });
+    let index: Vec<IndexEntry> = results
+        .into_inner()
+        .expect("index lock")
+        .into_iter()
+        .flatten()
+        .collect();
+    write_index(dir, &index)?;
+    Ok(index)
+}
+
+fn run_case(
+    case: &CaseSpec,
+    doc: &Value,
+    dir: &Path,
+    options: &ArchiveOptions,
+    stop: &AtomicBool,
+) -> IndexEntry {
+    let archive = format!("{}.mcap", case.name);
+    let mut entry = IndexEntry {
+        case: case.name.clone(),
+        changes: case.set.clone(),
+        archive: archive.clone(),
+        status: Status::Failed,
+        error: None,
+        config_sha256: None,
+        peaks: BTreeMap::new(),
+        fd_frequency: None,
+        fi_frequency: None,
+        p_mid_frequency: None,
+    };
+    let path = dir.join(&archive);
+    let result = (|| -> anyhow::Result<Status> {
+        let config = Config::from_json(&doc.to_string()).map_err(|e| anyhow!("{e}"))?;
+        let hash = sha256_hex(&serde_json::to_vec_pretty(&config)?);
+        entry.config_sha256 = Some(hash.clone());
+        if let Ok(r) = ArchiveReader::open(&path) {
+            let same = r.metadata().get("config_sha256") == Some(&hash)
+                && r.run_summary()
+                    .ok()
+                    .flatten()
+                    .is_some_and(|s| s["end"] == "completed");
+            if same {
+                return Ok(Status::Skipped);
+            }
+        }
+        let model = Model::new(&config)?;
+        let mut w = ArchiveWriter::create(&path, &model, options, true)?;
+        match Simulation::new(&model).run(&mut w, stop)? {
+            RunEnd::Completed { .. } => Ok(Status::Completed),
+            end => bail!("{end}"),
+        }
+    })();
+    match result {
+        Ok(status) => match headline_results(&path, &mut entry) {
+            Ok(()) => entry.status = status,
+            Err(e) => entry.error = Some(format!("{e:#}")),
+        },
+        Err(e) => entry.error = Some(format!("{e:#}")),
+    }
+    entry
+}
+
+/// Peaks from /summary and dominant frequencies from /loads, /gear,
+/// /pressure, read back from the archive (so skipped cases report the same).
+fn headline_results(path: &Path, entry: &mut IndexEntry) -> anyhow::Result<()> {
+    let r = ArchiveReader::open(path)?;
+    let summary = r
+        .run_summary()?
+        .ok_or_else(|| anyhow!("{}: no /summary", path.display()))?;
+    for p in summary["peaks"].as_array().into_iter().flatten() {
+        if let (Some(name), Some(value), Some(t)) =
+            (p["series"].as_str(), p["value"].as_f64(), p["t"].as_f64())
+        {
+            entry.peaks.insert(name.to_string(), Peak { value, t });
+        }
+    }
+    let mut series: BTreeMap<&str, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for m in r.messages() {
+        let m = m?;
+        let (key, field) = match m.topic.as_str() {
+            "/loads" => ("fd", "fd_over_f0"),
+            "/gear" => ("fi", "force_over_f0"),
+            "/pressure" => ("p_mid", "mid_over_p0"),
+            _ => continue,
+        };
+        let v: Value = serde_json::from_slice(&m.data)?;
+        let s = series.entry(key).or_default();
+        s.0.push(v["t"].as_f64().unwrap_or(f64::NAN));
+        s.1.push(v[field].as_f64().unwrap_or(f64::NAN));
+    }
+    let freq = |key: &str, from: f64, band: (f64, f64)| {
+        series
+            .get(key)
+            .and_then(|(t, x)| dominant_frequency(t, x, (from, *t.last()?), band))
+    };
+    let end = series
+        .get("fd")
+        .and_then(|(t, _)| t.last().copied())
+        .unwrap_or(0.0);
+    entry.fd_frequency = freq("fd", 0.5, (4.0, 20.0));
+    entry.fi_frequency = freq("fi", 0.5, (4.0, 20.0));
+    entry.p_mid_frequency = freq("p_mid", 0.6 * end, (1.0, 5.0));
+    Ok(())
+}
+
+const CSV_PEAKS: [&str; 6] = [
+    "floating_w_mid_over_d",
+    "p_mid_over_p0",
+    "fd_over_f0",
+    "td_over_t0",
+    "fi_over_f0",
+    "landing_z_mid_over_d",
+];
+
+fn write_index(dir: &Path, index: &[IndexEntry]) -> anyhow::Result<()> {
+    let json = dir.join("index.json");
+    std::fs::write(&json, serde_json::to_string_pretty(index)? + "\n")
+        .with_context(|| format!("writing {}", json.display()))?;
+    let mut csv = String::from("case,status,archive,changes,error");
+    for p in CSV_PEAKS {
+        csv.push_str(&format!(",{p}_peak,{p}_peak_t"));
+    }
+    csv.push_str(",fd_frequency,fi_frequency,p_mid_frequency\n");
+    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    for e in index {
+        let changes = serde_json::to_string(&e.changes)?;
+        let status = serde_json::to_value(&e.status)?;
+        csv.push_str(&format!(
+            "{},{},{},{},{}",
+            quote(&e.case),
+            status.as_str().unwrap_or(""),
+            quote(&e.archive),
+            quote(&changes),
+            quote(e.error.as_deref().unwrap_or(""))
+        ));
+        for p in CSV_PEAKS {
+            let peak = e.peaks.get(p);
+            csv.push_str(&format!(
+                ",{},{}",
+                opt(peak.map(|p| p.value)),
+                opt(peak.map(|p| p.t))
+            ));
+        }
+        csv.push_str(&format!(
+            ",{},{},{}\n",
+            opt(e.fd_frequency),
+            opt(e.fi_frequency),
+            opt(e.p_mid_frequency)
+        ));
+    }
+    let path = dir.join("index.csv");
+    std::fs::write(&path, csv).with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+/// CSV field quoting (RFC 4180).
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The default output folder of a sweep file: its stem beside it.
+pub fn default_dir(sweep_path: &Path) -> PathBuf {
+    sweep_path.with_extension("")
+}

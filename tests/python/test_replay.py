@@ -1,0 +1,664 @@
+"""scripts/replay: a run archive into Rerun, read back with Rerun's own tools
+(`rerun rrd verify`, the Python chunk reader `rerun.chunk.RrdReader`) and
+checked against the archive as the stock `mcap` reader sees it."""
+
+import json
+import os
+import pathlib
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from mcap.records import Chunk, Message
+from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.writer import Writer
+
+from conftest import ROOT, small_config
+
+REPLAY = ROOT / "scripts" / "replay"
+RERUN = pathlib.Path(sys.executable).parent / "rerun"
+DT_NS = 5_000_000
+
+SERIES = ["F_i", "F_d", "T_d", "W_mid", "p_mid", "compression", "z_mid", "x_contact"]
+DIFFERENCES = ["F_i", "F_d", "T_d", "W_mid", "p_mid", "compression", "z_mid", "energy_total"]
+ENTITIES = (
+    {f"side/{e}" for e in ("water", "free_surface", "floating_beam", "landing_beam", "gear")}
+    | {"pressure/p_d", "energy/terms", "energy/balance", "modal/q", "modal/Q", "run"}
+    | {f"series/{s}" for s in SERIES}
+)
+
+
+# --------------------------------------------------------------------------
+# Helpers
+
+
+def replay(*args, env=None, timeout=120):
+    environment = dict(os.environ, LANDING_REPLAY_PYTHON=sys.executable)
+    if env:
+        environment.update(env)
+    return subprocess.run([str(REPLAY), *map(str, args)], capture_output=True, text=True, env=environment,
+                          timeout=timeout)
+
+
+def archive_messages(path):
+    """topic → list of decoded messages, in log-time order (the stock indexed reader)."""
+    out = {}
+    with open(path, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(log_time_order=True):
+            out.setdefault(channel.topic, []).append(json.loads(message.data))
+    return out
+
+
+def archive_metadata(path):
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        return {m.name: m.metadata for m in reader.iter_metadata()}, json.loads(
+            next(iter(reader.iter_attachments())).data)
+
+
+class Entity:
+    def __init__(self):
+        self.static = {}
+        self.parts = []
+
+    def finish(self):
+        self.step = np.concatenate([p["step"].to_numpy() for p in self.parts]) if self.parts else np.zeros(0, int)
+        self.sim_time = (np.concatenate([p["sim_time"].to_numpy().astype("timedelta64[ns]").astype(np.int64)
+                                         for p in self.parts]) if self.parts else np.zeros(0, int))
+        order = np.argsort(self.step, kind="stable")
+        self.order = order
+        self.step, self.sim_time = self.step[order], self.sim_time[order]
+
+    def column(self, name):
+        values = []
+        for p in self.parts:
+            values += p[name].to_pylist()
+        return [values[i] for i in self.order]
+
+    def scalars(self):
+        return np.array(self.column("Scalars:scalars"), dtype=np.float64)
+
+
+def load(rrd):
+    """Entity path (without the leading /) → Entity, from the recording in `rrd`."""
+    from rerun.chunk import RrdReader
+
+    reader = RrdReader(rrd)
+    entities = {}
+    for chunk in reader.stream():
+        path = chunk.entity_path.lstrip("/")
+        if path.startswith("__"):
+            continue
+        e = entities.setdefault(path, Entity())
+        batch = chunk.to_record_batch()
+        cols = {f.name: batch.column(i) for i, f in enumerate(batch.schema) if not f.name.startswith("rerun.")}
+        if chunk.is_static:
+            e.static.update({k: v.to_pylist()[-1] for k, v in cols.items()})
+        else:
+            e.parts.append(cols)
+    for e in entities.values():
+        e.finish()
+    return entities
+
+
+def views(rrd):
+    """The blueprint's views: (class, name, origin, contents queries), and whether there is a blueprint."""
+    from rerun.chunk import RrdReader
+
+    reader = RrdReader(rrd)
+    blueprints = reader.blueprints()
+    assert len(blueprints) == 1, "the .rrd carries one blueprint"
+    found, contents = {}, {}
+    for chunk in reader.stream(store=blueprints[0]):
+        batch = chunk.to_record_batch()
+        cols = {f.name: batch.column(i).to_pylist()[-1] for i, f in enumerate(batch.schema)
+                if f.name.split(":")[0] in ("ViewBlueprint", "ViewContents")}
+        path = chunk.entity_path
+        if re.fullmatch(r"/view/[^/]+", path) and "ViewBlueprint:class_identifier" in cols:
+            found[path] = (cols["ViewBlueprint:class_identifier"][0], cols["ViewBlueprint:display_name"][0],
+                           cols["ViewBlueprint:space_origin"][0])
+        elif path.endswith("/ViewContents") and "ViewContents:query" in cols:
+            contents[path[: -len("/ViewContents")]] = cols["ViewContents:query"]
+    return [(cls, name, origin, contents.get(p, [])) for p, (cls, name, origin) in found.items()]
+
+
+def factor_of(view_list):
+    names = [n for c, n, o, q in view_list if c == "2D"]
+    m = re.search(r"heights ×([0-9.e+]+)", names[0])
+    assert m, names
+    return float(m.group(1))
+
+
+def one_line_error(out, path, *words):
+    assert "Traceback" not in out.stderr, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1, out.stderr
+    assert lines[0].startswith("replay: ") and str(path) in lines[0], lines[0]
+    for w in words:
+        assert w in lines[0], lines[0]
+    return lines[0]
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+# --------------------------------------------------------------------------
+# Fixtures
+
+
+@pytest.fixture(scope="module")
+def rrd(small_archive, tmp_path_factory):
+    out = tmp_path_factory.mktemp("replay") / "small.rrd"
+    done = replay(small_archive, "--save", out)
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr
+    return out
+
+
+@pytest.fixture(scope="module")
+def loaded(rrd):
+    return load(rrd)
+
+
+@pytest.fixture(scope="module")
+def other_archive(binary, tmp_path_factory):
+    """The small run with half the gear damping: a second solver result to compare."""
+    tmp = tmp_path_factory.mktemp("other")
+    config = json.loads(small_config(tmp).read_text())
+    config["gear"]["damping"] = 5000.0
+    path = tmp / "other.json"
+    path.write_text(json.dumps(config))
+    out = tmp / "other.mcap"
+    subprocess.run([binary, "run", path, "-o", out, "-q"], check=True)
+    return out
+
+
+@pytest.fixture(scope="module")
+def multi_chunk_archive(binary, tmp_path_factory):
+    """2 s on a 300-element-a-side surface: four chunks, so a cut keeps some."""
+    tmp = tmp_path_factory.mktemp("multi")
+    config = json.loads(small_config(tmp).read_text())
+    config["water"]["free_surface_elements_per_side"] = 300
+    config["time"]["end"] = 2.0
+    path = tmp / "multi.json"
+    path.write_text(json.dumps(config))
+    out = tmp / "multi.mcap"
+    subprocess.run([binary, "run", path, "-o", out, "-q"], check=True)
+    return out
+
+
+# --------------------------------------------------------------------------
+# One run to .rrd
+
+
+def test_replay_to_rrd_passes_rerun_verify(rrd):
+    out = subprocess.run([str(RERUN), "rrd", "verify", str(rrd)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "without error" in (out.stdout + out.stderr)
+
+
+def test_rrd_has_the_entities_and_every_step_on_both_timelines(loaded, small_archive):
+    assert set(loaded) == ENTITIES
+    steps = [m["step"] for m in archive_messages(small_archive)["/gear"]]
+    assert len(steps) == 51
+    for path, e in loaded.items():
+        if path in ("side/water", "run"):
+            assert not e.parts, path  # static only
+            continue
+        assert list(e.step) == steps, path  # one time point per archived step on `step`
+        assert list(e.sim_time) == [s * DT_NS for s in steps], path  # sim_time = step × Δt, in ns
+
+
+def test_series_equal_the_archive_in_the_papers_scales(loaded, small_archive):
+    msgs = archive_messages(small_archive)
+    mesh = msgs["/mesh"][0]
+    scales = mesh["scales"]
+    gear, loads, fb = msgs["/gear"], msgs["/loads"], msgs["/floating_beam"]
+    pressure, energy, lb = msgs["/pressure"], msgs["/energy"], msgs["/landing_beam"]
+    f_i = loaded["series/F_i"].scalars()
+    assert f_i.shape == (51, 3)
+    assert list(f_i[:, 0]) == [m["force_over_f0"] for m in gear]
+    assert list(f_i[:, 2]) == [m["damper"] / scales["force"] for m in gear]
+    assert list(loaded["series/F_d"].scalars()[:, 0]) == [m["fd_over_f0"] for m in loads]
+    assert list(loaded["series/T_d"].scalars()[:, 0]) == [m["td_over_t0"] for m in loads]
+    assert list(loaded["series/W_mid"].scalars()[:, 0]) == [m["w_mid_over_d"] for m in fb]
+    assert list(loaded["series/p_mid"].scalars()[:, 0]) == [m["mid_over_p0"] for m in pressure]
+    assert list(loaded["series/z_mid"].scalars()[:, 0]) == [m["z_mid_over_d"] for m in lb]
+    assert list(loaded["series/compression"].scalars()[:, 0]) == [m["compression"] / scales["length"] for m in gear]
+    terms = loaded["energy/terms"].scalars()
+    assert list(terms[:, 0]) == [m["kinetic"] for m in energy]
+    assert list(loaded["energy/balance"].scalars()[:, 1]) == [m["residual"] for m in energy]
+    assert list(loaded["modal/Q"].scalars()[20]) == msgs["/modal"][20]["Q"]
+    # Legends name the scale.
+    assert loaded["series/F_i"].static["SeriesLines:names"][0] == "F_i/F₀"
+    assert loaded["series/T_d"].static["SeriesLines:names"][0] == "T_d/T₀"
+
+
+def test_pressure_profile_per_step_along_the_beam(loaded, small_archive):
+    msgs = archive_messages(small_archive)
+    mesh = msgs["/mesh"][0]
+    p0 = mesh["scales"]["pressure"]
+    bars = loaded["pressure/p_d"]
+    values = bars.column("BarChart:values")
+    assert len(values) == 51
+    for k in (0, 17, 50):
+        (tensor,) = values[k]
+        assert tensor["shape"] == [len(mesh["interface"])]
+        assert tensor["buffer"] == [p / p0 for p in msgs["/pressure"][k]["total"]]
+    centres = [0.5 * (mesh["start_x"][i] + mesh["end_x"][i]) for i in mesh["interface"]]
+    assert bars.static["BarChart:abscissa"][0]["buffer"] == centres
+
+
+def test_side_view_geometry_and_its_stated_factor(loaded, rrd, small_archive):
+    msgs = archive_messages(small_archive)
+    mesh = msgs["/mesh"][0]
+    _, config = archive_metadata(small_archive)
+    d, h, free = mesh["draft"], mesh["thickness"], config["gear"]["free_length"]
+    f = factor_of(views(rrd))
+    # Auto: a nice 1-2-5 number, and the run document states the same factor.
+    assert f >= 1 and f / 10 ** np.floor(np.log10(f)) in (1, 2, 5)
+    assert f"heights ×{f:g}" in loaded["run"].static["TextDocument:text"][0]
+    k = 30
+    lb, gear = msgs["/landing_beam"][k], msgs["/gear"][k]
+    # The landing beam: absolute heights above the waterline, times −f (screen y points down).
+    strip = np.array(loaded["side/landing_beam"].column("LineStrips2D:strips")[k][0])
+    z = h / 2 - d + (lb["z_centre"] - lb["w_centre"]) + np.array(lb["w"])
+    np.testing.assert_allclose(strip[:, 0], lb["x_centre"] + np.array(mesh["landing_points"]), rtol=1e-6)
+    np.testing.assert_allclose(strip[:, 1], -f * z, rtol=1e-6, atol=1e-6)
+    # The gear: from the landing beam's centre down its current length to the deck.
+    seg = np.array(loaded["side/gear"].column("LineStrips2D:strips")[k][0])
+    top = h / 2 - d + lb["z_centre"]
+    np.testing.assert_allclose(seg[:, 1], [-f * top, -f * (top - (free - gear["compression"]))], rtol=1e-6)
+    assert seg[0, 0] == seg[1, 0] == pytest.approx(gear["x_contact"])
+    # …and its lower end is on the drawn deck (the archive agrees with itself).
+    fb = msgs["/floating_beam"][k]
+    centres = [0.5 * (mesh["start_x"][i] + mesh["end_x"][i]) for i in mesh["interface"]]
+    deck = -d + h + np.interp(gear["x_contact"], centres, fb["w_centres"])
+    assert top - (free - gear["compression"]) == pytest.approx(deck, abs=2e-4)
+    # The free surface: two strips (left, right of the platform) of −f η.
+    fs = loaded["side/free_surface"].column("LineStrips2D:strips")[k]
+    assert len(fs) == 2
+    x = np.array([p[0] for s in fs for p in s])
+    assert (np.abs(x) > mesh["floating_length"] / 2).all()
+    eta = np.array(msgs["/free_surface"][k]["eta"])
+    fs_centres = np.array([0.5 * (mesh["start_x"][i] + mesh["end_x"][i]) for i in mesh["free_surface"]])
+    near = np.abs(fs_centres) <= mesh["floating_length"]  # L/2 + the default reach L/2
+    np.testing.assert_allclose([p[1] for s in fs for p in s], -f * eta[near], rtol=1e-6, atol=1e-9)
+
+
+def test_blueprint_is_present_and_names_the_views(rrd):
+    found = views(rrd)
+    names = {name for _, name, _, _ in found}
+    kinds = {name: cls for cls, name, _, _ in found}
+    side = [n for n in names if n.startswith("Side view: heights ×")]
+    assert len(side) == 1 and kinds[side[0]] == "2D"
+    assert kinds["Pressure p_d/p₀ along the beam"] == "BarChart"
+    for title in ("F_i/F₀: gear force", "F_d/F₀: water force on the floating beam",
+                  "T_d/T₀: water moment about the middle", "W(0)/d: floating beam mid-point",
+                  "p_d(0)/p₀: pressure at the middle", "e/d: gear compression",
+                  "Energy terms [J/m]", "Energy total and residual [J/m]"):
+        assert kinds[title] == "TimeSeries", title
+    assert kinds["Run"] == "TextDocument"
+    origins = {name: origin for _, name, origin, _ in found}
+    assert origins[side[0]] == "/side" and origins["Run"] == "/run"
+
+
+def test_run_document_holds_the_metadata_and_config(loaded, small_archive):
+    text = loaded["run"].static["TextDocument:text"][0]
+    assert loaded["run"].static["TextDocument:media_type"][0] == "text/markdown"
+    metadata, config = archive_metadata(small_archive)
+    for key, value in metadata["landing-fsi"].items():
+        assert f"| {key} | {value} |" in text
+    block = text.split("```json\n", 1)[1].split("\n```", 1)[0]
+    assert json.loads(block) == config
+    assert "Ended** completed after 50 of 50 steps" in text
+
+
+def test_every_and_time_window(small_archive, tmp_path):
+    out = tmp_path / "window.rrd"
+    done = replay(small_archive, "--save", out, "--every", 5, "--from", 0.05, "--to", 0.2)
+    assert done.returncode == 0, done.stderr
+    got = load(out)
+    assert list(got["series/F_d"].step) == [10, 15, 20, 25, 30, 35, 40]
+    assert list(got["side/landing_beam"].step) == [10, 15, 20, 25, 30, 35, 40]
+    empty = replay(small_archive, "--save", tmp_path / "none.rrd", "--from", 9, "--to", 10)
+    assert empty.returncode == 2
+    one_line_error(empty, small_archive, "no archived step in the window")
+
+
+def test_exaggerate_sets_the_stated_factor(small_archive, tmp_path):
+    out = tmp_path / "x7.rrd"
+    done = replay(small_archive, "--save", out, "--exaggerate", 7)
+    assert done.returncode == 0, done.stderr
+    assert factor_of(views(out)) == 7
+    msgs = archive_messages(small_archive)
+    mesh, lb = msgs["/mesh"][0], msgs["/landing_beam"][12]
+    strip = np.array(load(out)["side/landing_beam"].column("LineStrips2D:strips")[12][0])
+    z = mesh["thickness"] / 2 - mesh["draft"] + lb["z_centre"] - lb["w_centre"] + np.array(lb["w"])
+    np.testing.assert_allclose(strip[:, 1], -7 * z, rtol=1e-6)
+
+
+# --------------------------------------------------------------------------
+# Two runs
+
+
+def test_compare_puts_both_runs_under_prefixes_with_differences(small_archive, other_archive, tmp_path):
+    out = tmp_path / "compare.rrd"
+    done = replay(small_archive, "--compare", other_archive, "--save", out)
+    assert done.returncode == 0, done.stderr
+    verify = subprocess.run([str(RERUN), "rrd", "verify", str(out)], capture_output=True, text=True)
+    assert verify.returncode == 0, verify.stderr
+    got = load(out)
+    expected = ({f"a/{e}" for e in ENTITIES} | {f"b/{e}" for e in ENTITIES}
+                | {f"diff/series/{d}" for d in DIFFERENCES} | {"diff/run"})
+    assert set(got) == expected
+    a, b = archive_messages(small_archive), archive_messages(other_archive)
+    fa = np.array([m["force_over_f0"] for m in a["/gear"]])
+    fb = np.array([m["force_over_f0"] for m in b["/gear"]])
+    assert not np.array_equal(fa, fb), "the runs differ"
+    assert list(got["a/series/F_i"].scalars()[:, 0]) == list(fa)
+    assert list(got["b/series/F_i"].scalars()[:, 0]) == list(fb)
+    diff = got["diff/series/F_i"]
+    assert list(diff.step) == list(range(51))
+    assert list(diff.scalars()[:, 0]) == list(fb - fa)
+    wa = np.array([m["w_mid_over_d"] for m in a["/floating_beam"]])
+    wb = np.array([m["w_mid_over_d"] for m in b["/floating_beam"]])
+    assert list(got["diff/series/W_mid"].scalars()[:, 0]) == list(wb - wa)
+    assert "gear.damping | 10000.0 | 5000.0" in got["diff/run"].static["TextDocument:text"][0]
+    found = views(out)
+    names = {n for _, n, _, _ in found}
+    assert any(n.startswith("Side view a (") for n in names) and any(n.startswith("Side view b (") for n in names)
+    assert "Δ F_i/F₀: gear force (b − a)" in names
+    both = [q for _, n, _, q in found if n == "F_i/F₀: gear force"][0]
+    assert set(both) == {"/a/series/F_i", "/b/series/F_i"}
+
+
+def test_compare_at_common_times_only(small_archive, binary, tmp_path):
+    config = json.loads(small_config(tmp_path).read_text())
+    config["time"]["end"] = 0.1  # 20 steps: the common part of the two runs
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps(config))
+    short = tmp_path / "short.mcap"
+    subprocess.run([binary, "run", path, "-o", short, "-q"], check=True)
+    out = tmp_path / "common.rrd"
+    done = replay(small_archive, "--compare", short, "--save", out)
+    assert done.returncode == 0, done.stderr
+    got = load(out)
+    assert list(got["diff/series/F_d"].step) == list(range(21))
+    assert np.allclose(got["diff/series/F_d"].scalars()[:, 0], 0.0), "the same run over its first 20 steps"
+
+
+# --------------------------------------------------------------------------
+# Files that cannot be replayed, and one that is cut short
+
+
+def _rewrite(src, dst, *, profile="landing-fsi", metadata=None, drop_metadata=False, topics=None):
+    """Copy an archive record by record with the stock writer, changing what is asked."""
+    with open(src, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        md = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+        att = list(reader.iter_attachments())
+        msgs = list(reader.iter_messages())
+    with open(dst, "wb") as out:
+        w = Writer(out)
+        w.start(profile=profile, library="test")
+        schema_ids = {sid: w.register_schema(s.name, s.encoding, s.data) for sid, s in summary.schemas.items()}
+        channel_ids = {}
+        for cid, c in summary.channels.items():
+            topic = c.topic if topics is None else topics.get(c.topic, c.topic)
+            channel_ids[cid] = w.register_channel(topic, c.message_encoding, schema_ids[c.schema_id])
+        if not drop_metadata:
+            for name, values in md.items():
+                w.add_metadata(name, {**values, **(metadata or {})})
+        for a in att:
+            w.add_attachment(a.create_time, a.log_time, a.name, a.media_type, a.data)
+        for _, c, m in msgs:
+            w.add_message(channel_ids[c.id], m.log_time, m.data, m.publish_time)
+        w.finish()
+    return dst
+
+
+def _foreign(dst):
+    with open(dst, "wb") as out:
+        w = Writer(out)
+        w.start(profile="ros1", library="test")
+        sid = w.register_schema("Pose", "jsonschema", b"{}")
+        cid = w.register_channel("/pose", "json", sid)
+        w.add_message(cid, 0, b'{"x": 1}', 0)
+        w.finish()
+    return dst
+
+
+def _write(path, data):
+    path.write_bytes(data)
+    return path
+
+
+BAD = {
+    "missing": (lambda src, p: p / "nope.mcap", "no such file"),
+    "directory": (lambda src, p: p, "is a directory"),
+    "empty": (lambda src, p: _write(p / "empty.mcap", b""), "empty file"),
+    "not mcap": (lambda src, p: _write(p / "text.mcap", b"t,x\n0,1\n"), "not an MCAP file"),
+    "foreign mcap": (lambda src, p: _foreign(p / "ros.mcap"), "not a landing-fsi archive (MCAP profile 'ros1')"),
+    "no metadata": (lambda src, p: _rewrite(src, p / "bare.mcap", drop_metadata=True),
+                    "not a landing-fsi archive (no 'landing-fsi' metadata record)"),
+    "format version 2": (lambda src, p: _rewrite(src, p / "v2.mcap", metadata={"format_version": "2"}),
+                         "archive format version 2; this replay reads version 1"),
+    "truncated before any step": (
+        lambda src, p: _write(p / "cut.mcap", src.read_bytes()[:5000]),
+        "truncated"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_a_file_that_cannot_be_replayed_is_one_line_and_exit_2(case, small_archive, tmp_path):
+    make, words = BAD[case]
+    bad = make(small_archive, tmp_path)
+    out = replay(bad, "--save", tmp_path / "out.rrd")
+    assert out.returncode == 2, (out.returncode, out.stderr)
+    one_line_error(out, bad, words)
+    assert not (tmp_path / "out.rrd").exists(), "nothing is written for a refused archive"
+
+
+def test_a_wrong_format_version_in_the_compared_file_is_refused_too(small_archive, tmp_path):
+    v3 = _rewrite(small_archive, tmp_path / "v3.mcap", metadata={"format_version": "3"})
+    out = replay(small_archive, "--compare", v3, "--save", tmp_path / "out.rrd")
+    assert out.returncode == 2
+    one_line_error(out, v3, "format version 3")
+
+
+def _chunks_before(path, cut):
+    """topic → archived steps in the chunks that end at or before byte `cut` (the stock stream reader)."""
+    steps = {}
+    with open(path, "rb") as f:
+        channels = {}
+        for record in StreamReader(f, emit_chunks=True).records:
+            if not isinstance(record, Chunk):
+                continue
+            if f.tell() > cut:
+                break
+            for r in breakup_chunk(record):
+                if type(r).__name__ == "Channel":
+                    channels[r.id] = r.topic
+                elif isinstance(r, Message):
+                    steps.setdefault(channels[r.channel_id], []).append(json.loads(r.data)["step"])
+    return steps
+
+
+def test_a_truncated_archive_replays_what_it_holds_and_says_so(multi_chunk_archive, tmp_path):
+    with open(multi_chunk_archive, "rb") as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+    last = chunks[-1]
+    cut = last.chunk_start_offset + last.chunk_length // 2  # inside the last chunk, as a killed run leaves it
+    cut_file = tmp_path / "killed.mcap"
+    cut_file.write_bytes(multi_chunk_archive.read_bytes()[:cut])
+    expected = _chunks_before(multi_chunk_archive, cut)
+    assert 100 < len(expected["/gear"]) < 401
+    out = tmp_path / "killed.rrd"
+    done = replay(cut_file, "--save", out)
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr
+    note = [line for line in done.stderr.splitlines() if "(truncated)" in line]
+    assert len(note) == 1 and str(cut_file) in note[0], done.stderr
+    held = len(set().union(*map(set, expected.values())))
+    assert f"replaying the {held} steps it holds" in note[0]
+    got = load(out)
+    assert subprocess.run([str(RERUN), "rrd", "verify", str(out)], capture_output=True).returncode == 0
+    assert list(got["series/F_i"].step) == expected["/gear"]
+    assert list(got["series/F_d"].step) == expected["/loads"]
+    assert list(got["side/free_surface"].step) == expected["/free_surface"]
+    full = archive_messages(multi_chunk_archive)["/gear"]
+    assert list(got["series/F_i"].scalars()[:, 0]) == [m["force_over_f0"] for m in full[: len(expected["/gear"])]]
+    text = got["run"].static["TextDocument:text"][0]
+    assert "**Truncated.**" in text and "no `/summary`" in text
+
+
+def test_a_damaged_chunk_ends_the_replay_there_and_says_so(multi_chunk_archive, tmp_path):
+    with open(multi_chunk_archive, "rb") as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+    bad = chunks[-2]  # the last-but-one chunk: one whole chunk of steps before it, one after
+    data = bytearray(multi_chunk_archive.read_bytes())
+    middle = bad.chunk_start_offset + bad.chunk_length // 2
+    data[middle:middle + 64] = bytes(64)
+    damaged = _write(tmp_path / "damaged.mcap", bytes(data))
+    expected = _chunks_before(multi_chunk_archive, bad.chunk_start_offset)
+    out = tmp_path / "damaged.rrd"
+    done = replay(damaged, "--save", out)
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr and "(damaged)" in done.stderr, done.stderr
+    got = load(out)
+    assert list(got["series/F_i"].step) == expected["/gear"]
+    assert "**Damaged.**" in got["run"].static["TextDocument:text"][0]
+
+
+def test_a_killed_run_replays_whole_steps_from_t0(binary, tmp_path):
+    config = json.loads(small_config(tmp_path).read_text())
+    config["water"]["free_surface_elements_per_side"] = 200
+    config["touchdown"].update(vx=0.0, ax=0.0)
+    config["time"]["end"] = 2000.0
+    cfg = tmp_path / "long.json"
+    cfg.write_text(json.dumps(config))
+    killed = tmp_path / "killed.mcap"
+    proc = subprocess.Popen([binary, "run", cfg, "-o", killed, "-q"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not killed.exists() or killed.stat().st_size < 3_000_000:
+        assert time.time() < deadline, "the run did not start"
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    out = tmp_path / "killed.rrd"
+    done = replay(killed, "--save", out)
+    assert done.returncode == 0, done.stderr
+    assert "(truncated)" in done.stderr and "replaying the" in done.stderr
+    got = load(out)
+    steps = list(got["series/F_d"].step)
+    assert len(steps) > 50 and steps == list(range(len(steps)))
+
+
+# --------------------------------------------------------------------------
+# Where the data go
+
+
+def test_no_viewer_here_says_how_to_save_or_serve(small_archive):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env["LANDING_REPLAY_PYTHON"] = sys.executable
+    out = subprocess.run([str(REPLAY), str(small_archive)], capture_output=True, text=True, env=env, timeout=60)
+    assert out.returncode == 1
+    assert "Traceback" not in out.stderr
+    assert "cannot start a viewer" in out.stderr
+    assert "--save" in out.stderr and "--serve" in out.stderr and "--connect" in out.stderr
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")
+def test_connect_streams_to_a_viewer_over_grpc(small_archive, tmp_path):
+    port = free_port()
+    received = tmp_path / "received.rrd"
+    viewer = subprocess.Popen([str(RERUN), "--port", str(port), "--save", str(received)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.time() + 30
+        while True:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
+                break
+            except OSError:
+                assert time.time() < deadline, "the receiving viewer did not start"
+                time.sleep(0.1)
+        done = replay(small_archive, "--connect", f"rerun+http://127.0.0.1:{port}/proxy")
+        assert done.returncode == 0, done.stderr
+        time.sleep(1.0)
+    finally:
+        viewer.send_signal(signal.SIGINT)
+        try:
+            viewer.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            viewer.kill()
+            viewer.wait()
+    got = load(received)
+    assert ENTITIES <= set(got)
+    assert len(got["series/F_i"].step) == 51
+
+
+def _port_free(port):
+    with socket.socket() as s:
+        try:
+            s.bind(("0.0.0.0", port))
+            return True
+        except OSError:
+            return False
+
+
+def test_serve_hosts_the_web_viewer_until_stopped(small_archive):
+    if not (_port_free(9876) and _port_free(9090)):
+        pytest.skip("the default gRPC / web ports (9876, 9090) are taken")
+    env = dict(os.environ, LANDING_REPLAY_PYTHON=sys.executable, BROWSER="true")
+    proc = subprocess.Popen([str(REPLAY), str(small_archive), "--serve"], stderr=subprocess.PIPE,
+                            stdout=subprocess.DEVNULL, text=True, env=env, start_new_session=True)
+    try:
+        lines = []
+        deadline = time.time() + 60
+        while not any("serving" in line for line in lines):
+            assert time.time() < deadline and proc.poll() is None, lines
+            lines.append(proc.stderr.readline())
+        with urllib.request.urlopen("http://127.0.0.1:9090/", timeout=10) as page:
+            assert page.status == 200
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        try:
+            code = proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            raise
+    assert code == 0
+
+
+def test_connect_url_spellings():
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from landing_replay.cli import _connect_url
+
+    url = "rerun+http://10.0.0.2:9876/proxy"
+    assert _connect_url(["a.mcap", "--connect", url]) == ["a.mcap", "--connect", "--url", url]
+    assert _connect_url([f"--connect={url}", "a.mcap"]) == ["--connect", "--url", url, "a.mcap"]
+    assert _connect_url(["--connect", "a.mcap"]) == ["--connect", "a.mcap"]
+
+
+def test_bad_options_exit_2(small_archive, tmp_path):
+    for args in (["--every", "0"], ["--exaggerate", "-1"], ["--from", "1", "--to", "0"]):
+        out = replay(small_archive, *args, "--save", tmp_path / "o.rrd")
+        assert out.returncode == 2, (args, out.stderr)
+        assert "Traceback" not in out.stderr
+    headless = replay(small_archive, "--headless")
+    assert headless.returncode == 2 and "--headless shows nothing" in headless.stderr
