@@ -254,3 +254,34 @@ fn force_frequency_is_the_clamped_landing_beam_mode() {
     assert!((stiff / (f * r2) - 1.0).abs() < 0.03, "E_lI_l ×2: {stiff}");
     assert!((spring / f - 1.0).abs() < 0.01, "K ×2: {spring}");
 }
+
+/// D2: the `paper` initial state (Φ̇ = 0 everywhere at t = 0) gives the same
+/// displacements as the `consistent` one (measured: mid-point W equal to
+/// 3e-13 of its peak; asserted 1e-9) but leaves a step-to-step zig-zag in
+/// the pressure (rms of the second difference/4 over the first 0.5 s:
+/// 0.19 p0 against 0.038 p0; asserted three times larger).
+#[test]
+fn paper_initial_state_adds_a_pressure_zigzag() {
+    let (_, w) = series("floating_w_mid_over_d");
+    let (_, p) = series("p_mid_over_p0");
+    let mut c = Config::paper();
+    c.time.initial_state = landing_fsi::config::InitialState::Paper;
+    let (_, h) = run(&c);
+    let (wp, pp) = (h.series("floating_w_mid_over_d"), h.series("p_mid_over_p0"));
+    let peak = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let dw = w
+        .iter()
+        .zip(&wp)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let early = |x: &[f64]| {
+        let v: Vec<f64> = (1..100)
+            .map(|i| (x[i + 1] - 2.0 * x[i] + x[i - 1]) / 4.0)
+            .collect();
+        (v.iter().map(|d| d * d).sum::<f64>() / v.len() as f64).sqrt()
+    };
+    let (zc, zp) = (early(&p), early(&pp));
+    println!("W_mid gap {dw:.3e} of peak {peak:.3e}; p_mid step-to-step rms over 0.5 s: consistent {zc:.3e}, paper {zp:.3e}");
+    assert!(dw < 1e-9 * peak, "displacements differ by {dw}");
+    assert!(zp > 3.0 * zc, "zig-zag: paper {zp} vs consistent {zc}");
+}

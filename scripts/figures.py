@@ -1,0 +1,494 @@
+#!/usr/bin/env python3
+"""Draw the figures of Jin & Xing (2007) §7 from landing-fsi run archives.
+
+Reads archives only (never simulates). Usage:
+
+    scripts/figures.py --paper P.mcap --car C.mcap --sweeps DIR -o OUT
+
+`--paper` is a run of examples/paper-7.2.json (Figs. 5, 7, 8, 12, 17, 18, 19),
+`--car` a run of examples/car-running-7.1.json (Fig. 4), and `--sweeps` a
+folder holding one sub-folder per examples/sweep-*.json, named after the file
+without `sweep-` and `.json` (e.g. DIR/gear-stiffness/index.json), as
+`landing-fsi sweep` writes them (Figs. 6, 9, 10, 11, 13, 14, 15, 16). Any of
+the three may be left out; the figures it feeds are then skipped.
+
+Each figure has a `data_figN(...)` function that takes what it needs from the
+archive(s) and returns a dict of arrays, and a `figN(out, **data)` function
+that draws those arrays to the PNG `out` and returns them as plotted (tests
+compare them with the archive). Axes are the paper's non-dimensional ones:
+W/d, w/d, Z/d, p/p0, F/F0, T/T0 (MODEL.md §8 scales from /mesh.scales),
+positions X in metres.
+
+`dominant_frequency` measures a signal's dominant frequency (Hann window,
+zero-padded FFT, parabolic refinement of the peak), as src/analysis.rs does;
+the sweep figures give each case's frequency in their legends.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import pathlib
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from landing_replay import archive  # noqa: E402
+
+PAPER_TIMES = (1.0, 2.0, 3.0, 4.0, 5.0)
+EARLY_TIMES = (0.2, 0.4, 0.6, 0.8)  # Fig. 8: "before 1 s" (the paper's exact instants are not read off)
+
+# Sweep folder (under --sweeps) -> the figures it feeds.
+SWEEPS = {
+    "floating-stiffness": ("fig6", "fig9"),
+    "gear-stiffness": ("fig10", "fig15"),
+    "gear-damping": ("fig11", "fig16"),
+    "landing-mass": ("fig13",),
+    "landing-stiffness": ("fig14",),
+}
+
+# Config key -> (symbol, unit) for legends.
+PARAMETERS = {
+    "floating_beam.bending_stiffness": ("$E_fI_f$", "N m"),
+    "gear.stiffness": ("$K$", "N/m²"),
+    "gear.damping": ("$C$", "N s/m²"),
+    "landing_beam.mass_per_length": ("$m_l$", "kg/m²"),
+    "landing_beam.bending_stiffness": ("$E_lI_l$", "N m"),
+}
+
+
+# --------------------------------------------------------------------------
+# Frequency
+
+
+def dominant_frequency(t, x, window=None, band=(0.05, 50.0), pad=16):
+    """The dominant frequency [Hz] of samples x(t) (uniform t), or None.
+
+    Within `window` (t_from, t_to), inclusive (default: all of t), the mean is
+    removed, a Hann window applied and the signal zero-padded to at least
+    `pad` times its length (next power of two); the largest power-spectrum bin
+    inside `band` (lo, hi) [Hz] is refined by a parabola through it and its
+    neighbours. None when fewer than 8 samples or no bin in band.
+    """
+    t = np.asarray(t, float)
+    x = np.asarray(x, float)
+    if window is not None:
+        keep = (t >= window[0]) & (t <= window[1])
+        t, x = t[keep], x[keep]
+    n = len(t)
+    if n < 8:
+        return None
+    dt = (t[-1] - t[0]) / (n - 1)
+    if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12):
+        raise ValueError("dominant_frequency needs uniformly spaced samples")
+    y = (x - x.mean()) * np.hanning(n)
+    nfft = 1 << int(np.ceil(np.log2(n * pad)))
+    p = np.abs(np.fft.rfft(y, nfft)) ** 2
+    f = np.fft.rfftfreq(nfft, dt)
+    inband = np.flatnonzero((f >= band[0]) & (f <= band[1]))
+    if len(inband) == 0:
+        return None
+    k = inband[np.argmax(p[inband])]
+    if k == 0 or k + 1 >= len(p) or k == inband[0] or k == inband[-1]:
+        return float(f[k])
+    y0, y1, y2 = p[k - 1], p[k], p[k + 1]
+    den = y0 - 2 * y1 + y2
+    d = 0.0 if den == 0 else 0.5 * (y0 - y2) / den
+    return float(f[k] + d * (f[1] - f[0]))
+
+
+# --------------------------------------------------------------------------
+# Reading
+
+
+def load(path) -> archive.Run:
+    """One archive (free surface kept only near the platform: it is not drawn)."""
+    return archive.read(str(path), reach=0.0)
+
+
+def load_sweep(folder) -> list[tuple[str, dict, archive.Run]]:
+    """(case, changes, run) for each completed case of a sweep folder, in index order."""
+    folder = pathlib.Path(folder)
+    index = json.loads((folder / "index.json").read_text())
+    out = []
+    for row in index:
+        if row.get("status") == "failed" or not row.get("archive"):
+            print(f"figures: {folder}: case {row.get('case')} failed, not drawn", file=sys.stderr)
+            continue
+        out.append((row["case"], row.get("changes") or {}, load(folder / row["archive"])))
+    return out
+
+
+def times_of(run: archive.Run, topic: str) -> np.ndarray:
+    return run.topics[topic].log_time.astype(float) * 1e-9
+
+
+def interface_x(run: archive.Run) -> np.ndarray:
+    """X of the interface element centres, in /pressure and /floating_beam order [m]."""
+    m = run.mesh
+    i = np.asarray(m["interface"], int)
+    return 0.5 * (np.asarray(m["start_x"], float)[i] + np.asarray(m["end_x"], float)[i])
+
+
+def rows_at(run: archive.Run, topic: str, times) -> tuple[np.ndarray, np.ndarray]:
+    """Row indices of the archived steps at `times` (within Δt/2), and those times.
+
+    Times the archive does not hold (the run ended earlier) are left out.
+    """
+    t = times_of(run, topic)
+    dt = run.mesh["dt"] * max(run.every, 1)
+    rows, kept = [], []
+    for want in times:
+        k = int(np.argmin(np.abs(t - want)))
+        if abs(t[k] - want) <= 0.5 * dt + 1e-12:
+            rows.append(k)
+            kept.append(t[k])
+    return np.asarray(rows, int), np.asarray(kept, float)
+
+
+def case_label(name: str, changes: dict) -> str:
+    parts = []
+    for key, value in changes.items():
+        sym, unit = PARAMETERS.get(key, (key, ""))
+        parts.append(f"{sym} = {value:g} {unit}".strip())
+    return ", ".join(parts) or name
+
+
+# --------------------------------------------------------------------------
+# Drawing helpers
+
+
+def _save(fig, out) -> None:
+    out = pathlib.Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def _profiles(ax, x, times, values, ylabel, xlabel="X [m]"):
+    for k, tk in enumerate(times):
+        ax.plot(x, values[k], label=f"t = {tk:g} s")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
+def _histories(ax, ts, ys, labels, ylabel):
+    for t, y, lab in zip(ts, ys, labels):
+        ax.plot(t, y, label=lab, lw=1)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    if any(labels):
+        ax.legend(fontsize=8)
+
+
+def _with_freq(labels, ts, ys):
+    out = []
+    for lab, t, y in zip(labels, ts, ys):
+        f = dominant_frequency(t, y)
+        out.append(f"{lab} (f = {f:.2f} Hz)" if f is not None else lab)
+    return out
+
+
+# --------------------------------------------------------------------------
+# §7.2 landing: Figs. 5, 7, 8, 12, 17, 18, 19
+
+
+def data_fig5(run, times=PAPER_TIMES) -> dict:
+    rows, t = rows_at(run, "/floating_beam", times)
+    prow, _ = rows_at(run, "/pressure", t)
+    s = run.scales
+    return {
+        "x": interface_x(run),
+        "times": t,
+        "w_over_d": run.topics["/floating_beam"]["w_centres"][rows] / s["length"],
+        "p_over_p0": run.topics["/pressure"]["total"][prow] / s["pressure"],
+    }
+
+
+def fig5(out, x, times, w_over_d, p_over_p0) -> dict:
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    _profiles(a, x, times, w_over_d, "W/d", xlabel="")
+    _profiles(b, x, times, p_over_p0, "$p/p_0$")
+    fig.suptitle("Fig. 5: floating beam W/d and pressure $p/p_0$ along the beam")
+    fig.tight_layout()
+    _save(fig, out)
+    return {"x": x, "times": times, "w_over_d": w_over_d, "p_over_p0": p_over_p0}
+
+
+def data_fig7(run) -> dict:
+    return {
+        "t_w": times_of(run, "/floating_beam"),
+        "w_mid_over_d": run.topics["/floating_beam"]["w_mid_over_d"],
+        "t_p": times_of(run, "/pressure"),
+        "p_mid_over_p0": run.topics["/pressure"]["mid_over_p0"],
+    }
+
+
+def fig7(out, t_w, w_mid_over_d, t_p, p_mid_over_p0) -> dict:
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    _histories(a, [t_w], [w_mid_over_d], [""], "W/d at X = 0")
+    _histories(b, [t_p], [p_mid_over_p0], [""], "$p/p_0$ at X = 0")
+    fw, fp = dominant_frequency(t_w, w_mid_over_d), dominant_frequency(t_p, p_mid_over_p0)
+    fig.suptitle("Fig. 7: floating beam mid-point W/d and $p/p_0$"
+                 + (f" (dominant f: {fw:.2f} Hz, {fp:.2f} Hz)" if fw and fp else ""))
+    fig.tight_layout()
+    _save(fig, out)
+    return {"t_w": t_w, "w_mid_over_d": w_mid_over_d, "t_p": t_p, "p_mid_over_p0": p_mid_over_p0}
+
+
+def data_fig8(run, times=EARLY_TIMES) -> dict:
+    rows, t = rows_at(run, "/floating_beam", times)
+    return {
+        "x": interface_x(run),
+        "times": t,
+        "w_over_d": run.topics["/floating_beam"]["w_centres"][rows] / run.scales["length"],
+    }
+
+
+def fig8(out, x, times, w_over_d) -> dict:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _profiles(ax, x, times, w_over_d, "W/d")
+    ax.set_title("Fig. 8: floating beam W/d along the beam, t < 1 s")
+    fig.tight_layout()
+    _save(fig, out)
+    return {"x": x, "times": times, "w_over_d": w_over_d}
+
+
+def data_fig12(run) -> dict:
+    loads = run.topics["/loads"]
+    return {"t": times_of(run, "/loads"), "fd_over_f0": loads["fd_over_f0"], "td_over_t0": loads["td_over_t0"]}
+
+
+def fig12(out, t, fd_over_f0, td_over_t0) -> dict:
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    _histories(a, [t], [fd_over_f0], [""], "$F_d/F_0$")
+    _histories(b, [t], [td_over_t0], [""], "$T_d/T_0$")
+    fig.suptitle("Fig. 12: hydrodynamic force $F_d/F_0$ and moment $T_d/T_0$")
+    fig.tight_layout()
+    _save(fig, out)
+    return {"t": t, "fd_over_f0": fd_over_f0, "td_over_t0": td_over_t0}
+
+
+def data_fig17(run, times=PAPER_TIMES) -> dict:
+    rows, t = rows_at(run, "/landing_beam", times)
+    return {
+        "x": np.asarray(run.mesh["landing_points"], float),
+        "times": t,
+        "w_over_d": run.topics["/landing_beam"]["w"][rows] / run.scales["length"],
+    }
+
+
+def fig17(out, x, times, w_over_d) -> dict:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _profiles(ax, x, times, w_over_d, "w/d", xlabel="x̄ along the landing beam [m]")
+    ax.set_title("Fig. 17: landing beam w/d along it")
+    fig.tight_layout()
+    _save(fig, out)
+    return {"x": x, "times": times, "w_over_d": w_over_d}
+
+
+def data_fig18(run) -> dict:
+    return {"t": times_of(run, "/landing_beam"), "z_mid_over_d": run.topics["/landing_beam"]["z_mid_over_d"]}
+
+
+def fig18(out, t, z_mid_over_d) -> dict:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _histories(ax, [t], [z_mid_over_d], [""], "Z/d at the landing beam's middle")
+    ax.set_title("Fig. 18: landing beam mid-point Z/d")
+    fig.tight_layout()
+    _save(fig, out)
+    return {"t": t, "z_mid_over_d": z_mid_over_d}
+
+
+def data_fig19(run) -> dict:
+    return {"t": times_of(run, "/gear"), "fi_over_f0": run.topics["/gear"]["force_over_f0"]}
+
+
+def fig19(out, t, fi_over_f0) -> dict:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _histories(ax, [t], [fi_over_f0], [""], "$F_i/F_0$")
+    ax.set_title("Fig. 19: gear force $F_i/F_0$")
+    fig.tight_layout()
+    _save(fig, out)
+    return {"t": t, "fi_over_f0": fi_over_f0}
+
+
+# --------------------------------------------------------------------------
+# §7.1 car running: Fig. 4
+
+
+def data_fig4(run) -> dict:
+    return {
+        "t": times_of(run, "/floating_beam"),
+        "points": np.asarray(run.mesh["floating_points"], float),
+        "w": run.topics["/floating_beam"]["w_points"],
+    }
+
+
+def fig4(out, t, points, w) -> dict:
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    names = [f"Z{2 * k + 1}" for k in range(len(points))] if len(points) == 5 else [f"P{k + 1}" for k in range(len(points))]
+    for k, (name, xp) in enumerate(zip(names, points)):
+        ax.plot(t, w[:, k] * 1e3, label=f"{name} (X = {xp:g} m)", lw=1)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("W [mm]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Fig. 4 (§7.1 car running): W at the measuring points\n"
+                 "points taken evenly spaced along the plate, as Fig. 3 suggests (the paper gives no positions)",
+                 fontsize=9)
+    fig.tight_layout()
+    _save(fig, out)
+    return {"t": t, "points": points, "w": w}
+
+
+# --------------------------------------------------------------------------
+# Parameter studies: Figs. 6, 9-11, 13-16
+
+
+def data_fig6(cases, t=3.0) -> dict:
+    labels, ps, x = [], [], None
+    for name, changes, run in cases:
+        rows, _ = rows_at(run, "/pressure", [t])
+        if len(rows) == 0:
+            continue
+        x = interface_x(run)
+        labels.append(case_label(name, changes))
+        ps.append(run.topics["/pressure"]["total"][rows[0]] / run.scales["pressure"])
+    return {"x": x, "t": t, "labels": labels, "p_over_p0": np.asarray(ps)}
+
+
+def fig6(out, x, t, labels, p_over_p0) -> dict:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for lab, p in zip(labels, p_over_p0):
+        ax.plot(x, p, label=lab)
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("$p/p_0$")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"Fig. 6: pressure along the beam at t = {t:g} s for several $E_fI_f$ (×0.5, ×1, ×2 of §7.2)")
+    fig.tight_layout()
+    _save(fig, out)
+    return {"x": x, "t": t, "labels": labels, "p_over_p0": p_over_p0}
+
+
+def _data_histories(cases, topic, fieldname) -> dict:
+    labels, ts, ys = [], [], []
+    for name, changes, run in cases:
+        labels.append(case_label(name, changes))
+        ts.append(times_of(run, topic))
+        ys.append(run.topics[topic][fieldname])
+    return {"labels": labels, "t": ts, "y": ys}
+
+
+def _fig_histories(out, title, ylabel, labels, t, y) -> dict:
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _histories(ax, t, y, _with_freq(labels, t, y), ylabel)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    _save(fig, out)
+    return {"labels": labels, "t": t, "y": y}
+
+
+_STUDIES = {
+    # fig: (topic, field, y label, title)
+    "fig9": ("/pressure", "mid_over_p0", "$p/p_0$ at X = 0", "Fig. 9: mid-point pressure for several $E_fI_f$"),
+    "fig10": ("/pressure", "mid_over_p0", "$p/p_0$ at X = 0", "Fig. 10: mid-point pressure for several gear stiffnesses K"),
+    "fig11": ("/pressure", "mid_over_p0", "$p/p_0$ at X = 0", "Fig. 11: mid-point pressure for several gear dampings C"),
+    "fig13": ("/loads", "fd_over_f0", "$F_d/F_0$", "Fig. 13: $F_d/F_0$ for several landing-beam masses $m_l$"),
+    "fig14": ("/loads", "fd_over_f0", "$F_d/F_0$", "Fig. 14: $F_d/F_0$ for several landing-beam stiffnesses $E_lI_l$"),
+    "fig15": ("/loads", "fd_over_f0", "$F_d/F_0$", "Fig. 15: $F_d/F_0$ for several gear stiffnesses K"),
+    "fig16": ("/loads", "fd_over_f0", "$F_d/F_0$", "Fig. 16: $F_d/F_0$ for several gear dampings C"),
+}
+
+
+def _make_study(fig):
+    topic, fieldname, ylabel, title = _STUDIES[fig]
+    title += " (×0.5, ×1, ×2 of §7.2)"
+
+    def data(cases) -> dict:
+        return _data_histories(cases, topic, fieldname)
+
+    def draw(out, labels, t, y) -> dict:
+        return _fig_histories(out, title, ylabel, labels, t, y)
+
+    data.__name__, draw.__name__ = f"data_{fig}", fig
+    data.__doc__ = f"{fig}: {topic} {fieldname} against time for each sweep case."
+    draw.__doc__ = f"Draw {title}."
+    return data, draw
+
+
+data_fig9, fig9 = _make_study("fig9")
+data_fig10, fig10 = _make_study("fig10")
+data_fig11, fig11 = _make_study("fig11")
+data_fig13, fig13 = _make_study("fig13")
+data_fig14, fig14 = _make_study("fig14")
+data_fig15, fig15 = _make_study("fig15")
+data_fig16, fig16 = _make_study("fig16")
+
+
+# --------------------------------------------------------------------------
+# Command line
+
+
+def draw_all(out, paper=None, car=None, sweeps=None) -> list[pathlib.Path]:
+    """Every figure the given archives feed, into folder `out`; the PNGs written."""
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    g = globals()
+    written = []
+
+    def go(name, data):
+        path = out / f"{name}.png"
+        g[name](path, **data)
+        written.append(path)
+        print(f"figures: {path}")
+
+    if paper:
+        run = load(paper)
+        for n in ("fig5", "fig7", "fig8", "fig12", "fig17", "fig18", "fig19"):
+            go(n, g[f"data_{n}"](run))
+    if car:
+        go("fig4", data_fig4(load(car)))
+    if sweeps:
+        for folder, figs in SWEEPS.items():
+            d = pathlib.Path(sweeps) / folder
+            if not (d / "index.json").exists():
+                print(f"figures: {d}/index.json missing: {', '.join(figs)} skipped", file=sys.stderr)
+                continue
+            cases = load_sweep(d)
+            for n in figs:
+                go(n, g[f"data_{n}"](cases))
+    return written
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--paper", help="archive of examples/paper-7.2.json")
+    ap.add_argument("--car", help="archive of examples/car-running-7.1.json")
+    ap.add_argument("--sweeps", help="folder of sweep folders (floating-stiffness/, gear-stiffness/, ...)")
+    ap.add_argument("-o", "--output", default="figures", help="output folder (default: figures)")
+    a = ap.parse_args(argv)
+    if not (a.paper or a.car or a.sweeps):
+        ap.error("give at least one of --paper, --car, --sweeps")
+    try:
+        draw_all(a.output, a.paper, a.car, a.sweeps)
+    except archive.ArchiveError as e:
+        print(f"figures: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
