@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import pathlib
 import sys
 
@@ -57,11 +56,12 @@ SWEEPS = {
 
 # Config key -> (symbol, unit) for legends.
 PARAMETERS = {
-    "floating_beam.bending_stiffness": ("$E_fI_f$", "N m"),
-    "gear.stiffness": ("$K$", "N/m²"),
-    "gear.damping": ("$C$", "N s/m²"),
-    "landing_beam.mass_per_length": ("$m_l$", "kg/m²"),
-    "landing_beam.bending_stiffness": ("$E_lI_l$", "N m"),
+# Units as schemas/config.schema.json gives them (all per unit width).
+    "floating_beam.bending_stiffness": ("$E_fI_f$", "N m²"),
+    "gear.stiffness": ("$K$", "N/m"),
+    "gear.damping": ("$C$", "N s/m"),
+    "landing_beam.mass_per_length": ("$m_l$", "kg/m"),
+    "landing_beam.bending_stiffness": ("$E_lI_l$", "N m²"),
 }
 
 
@@ -173,13 +173,20 @@ def _save(fig, out) -> None:
     plt.close(fig)
 
 
+def _legend(ax):
+    if ax.get_legend_handles_labels()[1]:
+        ax.legend(fontsize=8)
+    else:
+        ax.text(0.5, 0.5, "no archived step at the requested times", ha="center", transform=ax.transAxes)
+
+
 def _profiles(ax, x, times, values, ylabel, xlabel="X [m]"):
     for k, tk in enumerate(times):
         ax.plot(x, values[k], label=f"t = {tk:g} s")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    _legend(ax)
 
 
 def _histories(ax, ts, ys, labels, ylabel):
@@ -192,10 +199,19 @@ def _histories(ax, ts, ys, labels, ylabel):
         ax.legend(fontsize=8)
 
 
-def _with_freq(labels, ts, ys):
+# Legend frequencies: the windows and bands of the sweep index (src/sweep.rs).
+# field -> (window start from the run's end [s], band [Hz], caption)
+FREQUENCY = {
+    "mid_over_p0": (lambda end: 0.6 * end, (1.0, 5.0), "f: t ≥ 0.6 t_end, 1–5 Hz"),
+    "fd_over_f0": (lambda end: 0.5, (4.0, 20.0), "f: t ≥ 0.5 s, 4–20 Hz"),
+}
+
+
+def _with_freq(labels, ts, ys, fieldname):
+    start, band, _ = FREQUENCY.get(fieldname, (lambda end: 0.0, (0.05, 50.0), ""))
     out = []
     for lab, t, y in zip(labels, ts, ys):
-        f = dominant_frequency(t, y)
+        f = dominant_frequency(t, y, window=(start(t[-1]), t[-1]), band=band) if len(t) else None
         out.append(f"{lab} (f = {f:.2f} Hz)" if f is not None else lab)
     return out
 
@@ -239,9 +255,12 @@ def fig7(out, t_w, w_mid_over_d, t_p, p_mid_over_p0) -> dict:
     fig, (a, b) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     _histories(a, [t_w], [w_mid_over_d], [""], "W/d at X = 0")
     _histories(b, [t_p], [p_mid_over_p0], [""], "$p/p_0$ at X = 0")
-    fw, fp = dominant_frequency(t_w, w_mid_over_d), dominant_frequency(t_p, p_mid_over_p0)
+    # The paper's statement: the pressure after 3 s (here: the last 40 % of
+    # the run, as the sweep index measures it) in 1-5 Hz.
+    t_end = float(t_p[-1]) if len(t_p) else 0.0
+    fp = dominant_frequency(t_p, p_mid_over_p0, window=(0.6 * t_end, t_end), band=(1.0, 5.0))
     fig.suptitle("Fig. 7: floating beam mid-point W/d and $p/p_0$"
-                 + (f" (dominant f: {fw:.2f} Hz, {fp:.2f} Hz)" if fw and fp else ""))
+                 + (f" ($p$ after {0.6 * t_end:.1f} s: {fp:.2f} Hz)" if fp else ""))
     fig.tight_layout()
     _save(fig, out)
     return {"t_w": t_w, "w_mid_over_d": w_mid_over_d, "t_p": t_p, "p_mid_over_p0": p_mid_over_p0}
@@ -376,8 +395,9 @@ def fig6(out, x, t, labels, p_over_p0) -> dict:
     ax.set_xlabel("X [m]")
     ax.set_ylabel("$p/p_0$")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(f"Fig. 6: pressure along the beam at t = {t:g} s for several $E_fI_f$ (×0.5, ×1, ×2 of §7.2)")
+    _legend(ax)
+    ax.set_title(f"Fig. 6: pressure along the beam at t = {t:g} s\nfor several $E_fI_f$ (×0.5, ×1, ×2 of §7.2)",
+                 fontsize=10)
     fig.tight_layout()
     _save(fig, out)
     return {"x": x, "t": t, "labels": labels, "p_over_p0": p_over_p0}
@@ -392,9 +412,11 @@ def _data_histories(cases, topic, fieldname) -> dict:
     return {"labels": labels, "t": ts, "y": ys}
 
 
-def _fig_histories(out, title, ylabel, labels, t, y) -> dict:
+def _fig_histories(out, title, ylabel, fieldname, labels, t, y) -> dict:
     fig, ax = plt.subplots(figsize=(7, 4))
-    _histories(ax, t, y, _with_freq(labels, t, y), ylabel)
+    _histories(ax, t, y, _with_freq(labels, t, y, fieldname), ylabel)
+    if fieldname in FREQUENCY:
+        title += f"\n(dominant {FREQUENCY[fieldname][2]}; Hann, zero-padded FFT)"
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     _save(fig, out)
@@ -421,7 +443,7 @@ def _make_study(fig):
         return _data_histories(cases, topic, fieldname)
 
     def draw(out, labels, t, y) -> dict:
-        return _fig_histories(out, title, ylabel, labels, t, y)
+        return _fig_histories(out, title, ylabel, fieldname, labels, t, y)
 
     data.__name__, draw.__name__ = f"data_{fig}", fig
     data.__doc__ = f"{fig}: {topic} {fieldname} against time for each sweep case."
