@@ -4,17 +4,10 @@
 //! `cargo bench --bench archive [-- REPEATS]`.
 
 use landing_fsi::archive::{ArchiveOptions, ArchiveWriter};
-use landing_fsi::observe::{Frame, Observer};
+use landing_fsi::observe::Discard;
 use landing_fsi::{Config, Model, Simulation};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
-
-struct Nothing;
-impl Observer for Nothing {
-    fn observe(&mut self, _: &Frame<'_>) -> anyhow::Result<()> {
-        Ok(())
-    }
-}
 
 fn main() {
     let repeats: usize = std::env::args()
@@ -29,7 +22,7 @@ fn main() {
         let t = Instant::now();
         let model = Model::new(&config).expect("paper case");
         Simulation::new(&model)
-            .run(&mut Nothing, &AtomicBool::new(false))
+            .run(&mut Discard, &AtomicBool::new(false))
             .expect("run");
         plain.push(t.elapsed().as_secs_f64());
 

@@ -2,17 +2,10 @@
 //! time per step and total, solver only (no output). `cargo bench --bench
 //! solver [-- REPEATS]`.
 
-use landing_fsi::observe::{Frame, Observer};
+use landing_fsi::observe::Discard;
 use landing_fsi::{Config, Model, Simulation};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
-
-struct Nothing;
-impl Observer for Nothing {
-    fn observe(&mut self, _: &Frame<'_>) -> anyhow::Result<()> {
-        Ok(())
-    }
-}
 
 fn main() {
     let repeats: usize = std::env::args()
@@ -33,7 +26,7 @@ fn main() {
         let setup = t0.elapsed().as_secs_f64();
         let mut sim = Simulation::new(&model);
         let t1 = Instant::now();
-        sim.run(&mut Nothing, &AtomicBool::new(false)).expect("run");
+        sim.run(&mut Discard, &AtomicBool::new(false)).expect("run");
         let stepping = t1.elapsed().as_secs_f64();
         let per_step = stepping / model.steps() as f64;
         println!(

@@ -181,6 +181,16 @@ pub trait Observer: Send {
     }
 }
 
+/// An observer that keeps nothing (a run for its timing or its end).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Discard;
+
+impl Observer for Discard {
+    fn observe(&mut self, _frame: &Frame<'_>) -> anyhow::Result<()> {
+        Ok(())
+    }
+}
+
 /// Several observers fed in order.
 pub struct Fanout<'a>(pub Vec<&'a mut dyn Observer>);
 

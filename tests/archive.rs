@@ -499,45 +499,8 @@ fn info_describes_or_refuses() {
     assert_eq!(v["summary"]["end"], "completed");
     assert_eq!(v["config_hash_matches"], true);
 
-    let bytes = std::fs::read(&good).unwrap();
-    let cut = temp("cut.mcap");
-    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
-    let random = temp("random.mcap");
-    std::fs::write(
-        &random,
-        (0..5000u32)
-            .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
-            .collect::<Vec<_>>(),
-    )
-    .unwrap();
-    let foreign = temp("foreign.mcap");
-    {
-        let mut w = mcap::Writer::new(std::io::BufWriter::new(
-            std::fs::File::create(&foreign).unwrap(),
-        ))
-        .unwrap();
-        let ch = w
-            .add_channel(0, "/chatter", "json", &BTreeMap::new())
-            .unwrap();
-        w.write_to_known_channel(
-            &mcap::records::MessageHeader {
-                channel_id: ch,
-                sequence: 0,
-                log_time: 0,
-                publish_time: 0,
-            },
-            b"{}",
-        )
-        .unwrap();
-        w.finish().unwrap();
-    }
-    let missing = temp("missing.mcap");
-    for (file, what) in [
-        (&cut, "truncated"),
-        (&random, "not an MCAP file"),
-        (&foreign, "not a landing-fsi archive"),
-        (&missing, "cannot read"),
-    ] {
+    for (file, what) in common::unreadable_archives(&good, temp) {
+        let file = &file;
         let o = bin()
             .args(["info", file.to_str().unwrap()])
             .output()

@@ -2,6 +2,7 @@
 //! when it first shows, different Δt and mesh sizes, topics on one side
 //! only, an interrupted run, unreadable inputs, the tolerance rule, the
 //! streaming reader, and peak memory on long archives.
+mod common;
 
 use landing_fsi::archive::{
     ArchiveError, ArchiveOptions, ArchiveReader, ArchiveStream, ArchiveWriter, Topic,
@@ -512,45 +513,8 @@ fn an_interrupted_run_against_a_complete_one() {
 #[test]
 fn unreadable_inputs_exit_2_naming_the_file() {
     let good = archive(&small(), "good.mcap");
-    let bytes = std::fs::read(&good).unwrap();
-    let cut = temp("cut.mcap");
-    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
-    let random = temp("random.mcap");
-    std::fs::write(
-        &random,
-        (0..5000u32)
-            .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
-            .collect::<Vec<_>>(),
-    )
-    .unwrap();
-    let foreign = temp("foreign.mcap");
-    {
-        let mut w = mcap::Writer::new(std::io::BufWriter::new(
-            std::fs::File::create(&foreign).unwrap(),
-        ))
-        .unwrap();
-        let ch = w
-            .add_channel(0, "/chatter", "json", &BTreeMap::new())
-            .unwrap();
-        w.write_to_known_channel(
-            &mcap::records::MessageHeader {
-                channel_id: ch,
-                sequence: 0,
-                log_time: 0,
-                publish_time: 0,
-            },
-            b"{}",
-        )
-        .unwrap();
-        w.finish().unwrap();
-    }
-    let missing = temp("missing.mcap");
-    for (file, what) in [
-        (&cut, "truncated"),
-        (&random, "not an MCAP file"),
-        (&foreign, "not a landing-fsi archive"),
-        (&missing, "cannot read"),
-    ] {
+    for (file, what) in common::unreadable_archives(&good, temp) {
+        let file = &file;
         for (a, b) in [(file, &good), (&good, file)] {
             let o = diff(a, b, &[]);
             assert_eq!(o.status.code(), Some(2), "{what}");

@@ -96,3 +96,44 @@ pub fn at(t: &[f64], x: &[f64], time: f64) -> f64 {
         .expect("samples");
     x[i]
 }
+
+/// Files that are not whole landing-fsi archives, each with the words its
+/// refusal must contain: `good` cut to two thirds, random bytes, an MCAP
+/// file of another program, and a missing file. `temp(name)` gives paths.
+pub fn unreadable_archives(
+    good: &std::path::Path,
+    temp: impl Fn(&str) -> std::path::PathBuf,
+) -> Vec<(std::path::PathBuf, &'static str)> {
+    let bytes = std::fs::read(good).expect("good archive");
+    let cut = temp("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).expect("write");
+    let random = temp("random.mcap");
+    let noise: Vec<u8> = (0..5000u32)
+        .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
+        .collect();
+    std::fs::write(&random, noise).expect("write");
+    let foreign = temp("foreign.mcap");
+    {
+        let file = std::fs::File::create(&foreign).expect("create");
+        let mut w = mcap::Writer::new(std::io::BufWriter::new(file)).expect("mcap");
+        let ch = w
+            .add_channel(0, "/chatter", "json", &Default::default())
+            .expect("channel");
+        let header = mcap::records::MessageHeader {
+            channel_id: ch,
+            sequence: 0,
+            log_time: 0,
+            publish_time: 0,
+        };
+        w.write_to_known_channel(&header, b"{}").expect("message");
+        w.finish().expect("finish");
+    }
+    let missing = temp("missing.mcap");
+    let _ = std::fs::remove_file(&missing);
+    vec![
+        (cut, "truncated"),
+        (random, "not an MCAP file"),
+        (foreign, "not a landing-fsi archive"),
+        (missing, "cannot read"),
+    ]
+}
