@@ -89,11 +89,12 @@ impl ArchiveWriter {
             }
         })?;
         let config_json = serde_json::to_vec_pretty(&model.config).expect("config serialises");
-        // Deterministic output: one compression thread (zstd's output
-        // depends on its worker count), no clocks anywhere.
+        // Deterministic output: zstd in the writer thread itself (its
+        // multi-threaded mode bought no speed on two cores), no clocks
+        // anywhere. Level 1: the archive is written once and read rarely.
         let mut w = WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
-            .compression_threads(2)
+            .compression_threads(0)
             .chunk_size(Some(8 << 20))
             .compression_level(1)
             .profile("landing-fsi")
