@@ -13,7 +13,7 @@
 //! the structure's columns), so a step reads N·N_f/2 numbers.
 
 use crate::bem::{Mirror, MirrorLayers};
-use crate::config::GtildeRule;
+use crate::config::{Config, GtildeRule, InitialState};
 use crate::green::{element_integrals, log_weighted_points, Rule};
 use crate::linalg::{matvec, matvec_add, Lu};
 use crate::mesh::Mesh;
@@ -79,7 +79,8 @@ pub struct Water {
     pub gtilde: Mat<f64>,
     /// C_d (M_f × N_S): ρ ∫_{l_j} f_i dX, kg/m².
     pub cd: Mat<f64>,
-    /// The instantaneous map Q̈(0) → Φ̇ on the structure's elements (D2).
+    /// The instantaneous map Q̈(0) → Φ̇ on the structure's elements (D2);
+    /// zero unless built for the consistent start.
     pub added_mass_map: Mat<f64>,
 }
 
@@ -92,16 +93,18 @@ pub enum WaterError {
 }
 
 impl Water {
-    /// Integrate, factorise and precompute for the given mesh and modes.
+    /// Integrate, factorise and precompute for the given mesh, floating-beam
+    /// modes and (resolved) configuration.
     pub fn new(
         mesh: Mesh,
         modes: &BeamModes,
-        gravity: f64,
-        density: f64,
-        kernel_length: f64,
-        rule: GtildeRule,
+        c: &Config,
         nm: Newmark,
     ) -> Result<Water, WaterError> {
+        let (gravity, density) = (c.gravity, c.water.density);
+        let kernel_length = c.water.log_kernel_length.expect("a resolved configuration");
+        let rule = c.water.gtilde_rule;
+        let consistent_start = c.time.initial_state == InitialState::Consistent;
         let nf = mesh.free_per_side;
         let layers = MirrorLayers::new(&mesh, kernel_length);
         let mirror = layers.mirror;
@@ -120,16 +123,21 @@ impl Water {
             let lu = Lu::new(mm).ok_or(WaterError::Singular(name))?;
             let eg = lu.solve(g_free.as_ref());
             let c = lu.solve(gt.as_ref());
-            let a = Mat::from_fn(m, m, |i, j| {
-                if j < nf {
-                    g_free[(i, j)]
-                } else {
-                    double[(i, j)]
-                }
-            });
-            let s = Lu::new(a)
-                .ok_or(WaterError::Singular("A (consistent start)"))?
-                .solve(gt.as_ref());
+            // Only the consistent start (D2) needs the added-mass map.
+            let s = if consistent_start {
+                let a = Mat::from_fn(m, m, |i, j| {
+                    if j < nf {
+                        g_free[(i, j)]
+                    } else {
+                        double[(i, j)]
+                    }
+                });
+                Lu::new(a)
+                    .ok_or(WaterError::Singular("A (consistent start)"))?
+                    .solve(gt.as_ref())
+            } else {
+                Mat::zeros(m, gt.ncols())
+            };
             Ok::<_, WaterError>((eg, c, s))
         };
         let (sym, anti) = rayon::join(

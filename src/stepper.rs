@@ -75,15 +75,7 @@ impl Model {
         let w = &c.water;
         let fb = &c.floating_beam;
         let mesh = Mesh::from_config(c);
-        let water = Water::new(
-            mesh,
-            &structure.floating,
-            c.gravity,
-            w.density,
-            w.log_kernel_length.expect("resolved"),
-            w.gtilde_rule,
-            nm,
-        )?;
+        let water = Water::new(mesh, &structure.floating, c, nm)?;
         let (nl, nf) = (structure.n_landing(), structure.n_floating());
         let n = nl + nf;
         let mesh = &water.mesh;
