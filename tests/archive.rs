@@ -13,23 +13,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::AtomicBool;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_landing-fsi"))
-}
+use common::{bin, small};
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("landing-fsi-archive-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let p = dir.join(name);
-    let _ = std::fs::remove_file(&p);
-    p
-}
-
-fn small() -> Config {
-    let mut c = Config::paper();
-    c.water.free_surface_elements_per_side = 100;
-    c.time.end = 0.25;
-    c
+    common::temp_path("archive", name)
 }
 
 fn write_config(c: &Config, name: &str) -> PathBuf {

@@ -6,9 +6,7 @@ use landing_fsi::Config;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_landing-fsi"))
-}
+use common::bin;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("landing-fsi-cli-run-{}", std::process::id()));

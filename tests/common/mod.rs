@@ -137,3 +137,25 @@ pub fn unreadable_archives(
         (missing, "cannot read"),
     ]
 }
+
+/// The `landing-fsi` binary of this build.
+pub fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_landing-fsi"))
+}
+
+/// A fresh path `name` in this test binary's temporary folder for `suite`.
+pub fn temp_path(suite: &str, name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("landing-fsi-{suite}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(name);
+    let _ = std::fs::remove_file(&p);
+    p
+}
+
+/// The paper's case on a short free surface: 240 elements, 50 steps of 5 ms.
+pub fn small() -> Config {
+    let mut c = Config::paper();
+    c.water.free_surface_elements_per_side = 100;
+    c.time.end = 0.25;
+    c
+}
