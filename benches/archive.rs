@@ -1,9 +1,10 @@
 //! Archive cost on the paper's §7.2 case: the same run with and without
 //! the archive (every step, every topic), alternated; prints the times,
-//! their ratio, archive bytes per step and the write rate.
+//! their ratio, archive bytes per step and the write rate; then the
+//! chunks' zstd settings against plain level 1 on the archive's own JSON.
 //! `cargo bench --bench archive [-- REPEATS]`.
 
-use landing_fsi::archive::{ArchiveOptions, ArchiveWriter};
+use landing_fsi::archive::{ArchiveOptions, ArchiveReader, ArchiveWriter, Compressor};
 use landing_fsi::observe::Discard;
 use landing_fsi::{Config, Model, Simulation};
 use std::sync::atomic::AtomicBool;
@@ -36,7 +37,6 @@ fn main() {
         archived.push(t.elapsed().as_secs_f64());
         bytes = std::fs::metadata(&path).expect("archive").len();
     }
-    let _ = std::fs::remove_file(&path);
     let best = |v: &[f64]| v.iter().cloned().fold(f64::INFINITY, f64::min);
     let (p, a) = (best(&plain), best(&archived));
     let steps = config.steps() as f64 + 1.0;
@@ -50,5 +50,43 @@ fn main() {
         bytes as f64 / 1e6,
         bytes as f64 / steps,
         bytes as f64 / 1e6 / a
+    );
+
+    // The archive's JSON, cut into pieces the size of its chunks.
+    let reader = ArchiveReader::open(&path).expect("archive");
+    let json: Vec<u8> = reader
+        .messages()
+        .flat_map(|m| m.expect("message").data)
+        .collect();
+    let _ = std::fs::remove_file(&path);
+    let piece = json.len() / 50;
+    let rate = |compress: &mut dyn FnMut(&[u8]) -> usize| {
+        let mut out = (f64::INFINITY, 0);
+        for _ in 0..repeats {
+            let t = Instant::now();
+            let size = json.chunks(piece).map(&mut *compress).sum();
+            out = (out.0.min(t.elapsed().as_secs_f64()), size);
+        }
+        (
+            json.len() as f64 / 1e6 / out.0,
+            json.len() as f64 / out.1 as f64,
+        )
+    };
+    let mut chunks = Compressor::new().expect("zstd");
+    let ours = rate(&mut |d| chunks.compress(d).expect("zstd").len());
+    let mut level1 = zstd::bulk::Compressor::new(1).expect("zstd");
+    let plain1 = rate(&mut |d| level1.compress(d).expect("zstd").len());
+    println!(
+        "  zstd on {:.0} MB of JSON in {:.1} MB pieces, one thread:",
+        json.len() as f64 / 1e6,
+        piece as f64 / 1e6
+    );
+    println!(
+        "    the archive's settings {:.0} MB/s, ratio {:.2}",
+        ours.0, ours.1
+    );
+    println!(
+        "    plain level 1          {:.0} MB/s, ratio {:.2}",
+        plain1.0, plain1.1
     );
 }

@@ -538,3 +538,92 @@ fn diverged_run_finishes_the_archive() {
     assert!(s["cause"].as_str().unwrap().contains("not finite"));
     assert_eq!(by_topic(&r)["/gear"].len(), 1, "t = 0 only");
 }
+
+/// The file as the `mcap` crate's readers see it, with every check they
+/// offer switched on: the linear stream (chunk, data-section and summary
+/// CRCs, nothing after the end magic) and the indexed path (summary
+/// statistics, chunk indexes, message indexes) give the same messages.
+#[test]
+fn the_file_passes_the_mcap_crates_strict_readers() {
+    use mcap::sans_io::LinearReaderOptions;
+    let path = temp("strict.mcap");
+    let mut c = small();
+    c.time.end = 1.0; // 201 steps: eleven chunks of steps
+    archive(&c, &path, &ArchiveOptions::default());
+    let bytes = std::fs::read(&path).expect("read");
+
+    let options = LinearReaderOptions::default()
+        .with_validate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true)
+        .with_check_finishes_after_end_magic(true);
+    let linear: Vec<(String, u64, u32, Vec<u8>)> =
+        mcap::io::MessageReader::new_with_options(&bytes[..], options)
+            .map(|m| {
+                let m = m.expect("every check passes");
+                (
+                    m.channel.topic.clone(),
+                    m.log_time,
+                    m.sequence,
+                    m.data.into_owned(),
+                )
+            })
+            .collect();
+    assert_eq!(linear.len(), 2 + 8 * 201);
+
+    let summary = mcap::read::Summary::read(&bytes)
+        .expect("summary")
+        .expect("a summary section");
+    let stats = summary.stats.as_ref().expect("statistics");
+    assert_eq!(stats.message_count as usize, linear.len());
+    assert_eq!(stats.chunk_count as usize, summary.chunk_indexes.len());
+    assert_eq!(
+        summary.chunk_indexes.len(),
+        1 + 11 + 1,
+        "/mesh, steps, /summary"
+    );
+    assert_eq!((stats.schema_count, stats.channel_count), (10, 10));
+    assert_eq!((stats.attachment_count, stats.metadata_count), (1, 1));
+    assert_eq!(stats.message_start_time, 0);
+    assert_eq!(stats.message_end_time, 200 * 5_000_000);
+    for (id, n) in &stats.channel_message_counts {
+        let topic = &summary.channels[id].topic;
+        let counted = linear.iter().filter(|m| &m.0 == topic).count();
+        assert_eq!(*n as usize, counted, "{topic}");
+    }
+
+    let mut indexed = Vec::new();
+    for chunk in &summary.chunk_indexes {
+        let mut entries: Vec<_> = summary
+            .read_message_indexes(&bytes, chunk)
+            .expect("message indexes")
+            .into_values()
+            .flatten()
+            .collect();
+        entries.sort_by_key(|e| e.offset);
+        for e in &entries {
+            let m = summary.seek_message(&bytes, chunk, e).expect("seek");
+            assert_eq!(m.log_time, e.log_time);
+            assert!((chunk.message_start_time..=chunk.message_end_time).contains(&m.log_time));
+            indexed.push((
+                m.channel.topic.clone(),
+                m.log_time,
+                m.sequence,
+                m.data.into_owned(),
+            ));
+        }
+    }
+    assert!(
+        indexed == linear,
+        "the indexes reach every message, in file order"
+    );
+    // Per channel, sequence numbers count the messages from 0.
+    for topic in summary.channels.values().map(|c| &c.topic) {
+        let seq: Vec<u32> = linear
+            .iter()
+            .filter(|m| &m.0 == topic)
+            .map(|m| m.2)
+            .collect();
+        assert_eq!(seq, (0..seq.len() as u32).collect::<Vec<_>>(), "{topic}");
+    }
+}

@@ -6,10 +6,12 @@
 //! copies each step into a recycled buffer and hands it to a writer thread
 //! that encodes and compresses, so archiving runs beside the solver.
 
+mod mcap_file;
 mod read;
 mod stream;
 mod write;
 
+pub use mcap_file::Compressor;
 pub use read::{ArchiveError, ArchiveInfo, ArchiveReader, ArchivedMessage, TopicInfo};
 pub use stream::ArchiveStream;
 pub use write::{ArchiveOptions, ArchiveWriter};

@@ -1,20 +1,24 @@
-//! Writing the archive: the observer on the solver thread, the encoder on
-//! its own thread.
+//! Writing the archive. The observer, on the solver thread, copies each
+//! archived step into a snapshot and hands them, [`STEPS_PER_CHUNK`] at a
+//! time, to chunk workers, which encode the JSON messages and compress
+//! the chunk; one writer thread puts the chunks into the file in order.
+//! A chunk depends only on its own steps, so the file is the same whatever
+//! the number of workers and whichever finishes first.
 
+use super::mcap_file::{Chunk, ChunkBuilder, Compressor, McapFile};
 use super::{metadata, options_dt_ns, Topic, CONFIG_ATTACHMENT, FORMAT_VERSION, METADATA_NAME};
 use crate::mesh::{ElementKind, Mesh};
 use crate::observe::{headline_of, Frame, Observation, Observer, Peaks, RunEnd, Scales};
 use crate::Model;
 use anyhow::{anyhow, Context};
-use mcap::records::{MessageHeader, Metadata};
-use mcap::{Attachment, WriteOptions, Writer};
+use mcap::records::Metadata;
 use serde::Serialize;
-use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 /// What to archive.
@@ -35,13 +39,13 @@ impl Default for ArchiveOptions {
     }
 }
 
-/// Steps in flight between the solver and the writer thread: enough to
-/// ride out a slow chunk, bounded so memory stays flat.
-const QUEUE: usize = 8;
-
-/// Archived steps per MCAP chunk (chunks also end at 8 MiB): what a killed
-/// run can lose, and large enough to compress well (§7.2: about 3 MiB).
+/// Archived steps per MCAP chunk: what a killed run can lose, and enough
+/// to compress well (§7.2: about 3 MB of JSON per chunk).
 const STEPS_PER_CHUNK: usize = 20;
+
+/// Chunks in flight per worker beyond the one it works on: enough to ride
+/// out a slow chunk, bounded so memory stays flat.
+const SLACK: usize = 2;
 
 /// One archived step, copied off the solver thread.
 #[derive(Default)]
@@ -51,9 +55,24 @@ struct Snapshot {
     phi_dot: Vec<f64>,
 }
 
-enum Job {
-    Step(Box<Snapshot>),
-    Finish(RunEnd),
+/// The steps of one chunk, for a worker.
+struct Batch {
+    /// The chunk's place in the file, from 0 (after /mesh).
+    chunk: usize,
+    /// The per-step topics' sequence number of the first step.
+    first: usize,
+    steps: Vec<Snapshot>,
+}
+
+/// What the writer thread receives.
+enum ToWriter {
+    Chunk(usize, Box<Chunk>),
+    /// The run is over after `chunks` chunks; /summary at `time_ns`.
+    Finish {
+        chunks: usize,
+        time_ns: u64,
+        summary: Vec<u8>,
+    },
 }
 
 /// An [`Observer`] that writes the run archive. Create it before the run;
@@ -61,9 +80,21 @@ enum Job {
 pub struct ArchiveWriter {
     every: usize,
     free_surface: Vec<usize>,
-    jobs: Option<SyncSender<Job>>,
-    recycled: Receiver<Box<Snapshot>>,
-    thread: Option<JoinHandle<anyhow::Result<()>>>,
+    batch: Vec<Snapshot>,
+    /// Steps archived so far.
+    archived: usize,
+    chunks: usize,
+    peaks: Peaks,
+    scales: Scales,
+    steps_planned: usize,
+    dt_ns: u64,
+    /// (step, t) of the last archived step.
+    last: (usize, f64),
+    jobs: Option<SyncSender<Batch>>,
+    to_writer: Option<SyncSender<ToWriter>>,
+    recycled: Receiver<Snapshot>,
+    workers: Vec<JoinHandle<anyhow::Result<()>>>,
+    writer: Option<JoinHandle<anyhow::Result<()>>>,
 }
 
 impl ArchiveWriter {
@@ -89,141 +120,185 @@ impl ArchiveWriter {
             }
         })?;
         let config_json = serde_json::to_vec_pretty(&model.config).expect("config serialises");
-        // Deterministic output: zstd in the writer thread itself (its
-        // multi-threaded mode bought no speed on two cores), no clocks
-        // anywhere. Level 1: the archive is written once and read rarely.
-        let mut w = WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_threads(0)
-            .chunk_size(Some(8 << 20))
-            .compression_level(1)
-            .profile("landing-fsi")
-            .create(BufWriter::with_capacity(1 << 16, file))?;
+        let library = concat!("landing-fsi ", env!("CARGO_PKG_VERSION"));
+        let mut file = McapFile::create(
+            BufWriter::with_capacity(1 << 16, file),
+            "landing-fsi",
+            library,
+        )?;
         let mut channels = BTreeMap::new();
-        let no_meta = BTreeMap::new();
         for topic in Topic::ALL {
             let wanted =
                 matches!(topic, Topic::Mesh | Topic::Summary) || options.topics.contains(&topic);
             if !wanted {
                 continue;
             }
-            let schema = w.add_schema(
+            let id = channels.len() as u16 + 1;
+            file.schema(
+                id,
                 &topic.schema_name(),
                 "jsonschema",
                 topic.schema().as_bytes(),
             )?;
-            let channel = w.add_channel(schema, &topic.path(), "json", &no_meta)?;
-            channels.insert(topic, channel);
+            file.channel(id, id, &topic.path(), "json")?;
+            channels.insert(topic, id);
         }
-        w.write_metadata(&Metadata {
+        file.metadata(&Metadata {
             name: METADATA_NAME.into(),
             metadata: metadata(model, &config_json, options),
         })?;
-        w.attach(&Attachment {
-            log_time: 0,
-            create_time: 0,
-            name: CONFIG_ATTACHMENT.into(),
-            media_type: "application/json".into(),
-            data: Cow::Borrowed(&config_json),
+        file.attachment(CONFIG_ATTACHMENT, "application/json", &config_json)?;
+        let mut zstd = Compressor::new()?;
+        let mut mesh = ChunkBuilder::new();
+        mesh.message(channels[&Topic::Mesh], 0, 0, |b| {
+            serde_json::to_writer(b, &mesh_message(model))
         })?;
-        let mut sink = Sink {
-            w,
-            steps_in_chunk: 0,
+        file.chunk(mesh.seal(&mut zstd)?)?;
+
+        let encoding = Arc::new(Encoding {
             channels,
-            sequence: BTreeMap::new(),
-            dt_ns: options_dt_ns(model.config.time.step),
-        };
-        sink.put(Topic::Mesh, 0, &serde_json::to_vec(&mesh_message(model))?)?;
-        let encoder = Encoder {
-            topics: sink.channels.keys().copied().collect(),
             scales: model.scales,
             gravity: model.config.gravity,
             z0: model.config.touchdown.z,
-            peaks: Peaks::default(),
-            steps_planned: model.steps(),
-            last: (0, 0.0),
-        };
-
-        // Two stages beside the solver: JSON encoding, then MCAP writing
-        // and compression, each on its own thread.
-        let (jobs, jobs_rx) = sync_channel::<Job>(QUEUE);
-        let (recycle, recycled) = sync_channel::<Box<Snapshot>>(QUEUE + 1);
-        for _ in 0..QUEUE {
-            recycle.send(Box::default()).expect("fresh channel");
+            dt_ns: options_dt_ns(model.config.time.step),
+        });
+        let n = rayon::current_num_threads().clamp(1, 8);
+        let pool = (n + SLACK) * STEPS_PER_CHUNK;
+        let (recycle, recycled) = sync_channel::<Snapshot>(pool);
+        for _ in 0..pool {
+            recycle.send(Snapshot::default()).expect("fresh channel");
         }
-        let (encoded, encoded_rx) = sync_channel::<Encoded>(QUEUE);
-        let (reuse, reuse_rx) = sync_channel::<Vec<(Topic, Vec<u8>)>>(QUEUE + 1);
-        for _ in 0..QUEUE {
-            reuse.send(Vec::new()).expect("fresh channel");
-        }
+        let (jobs, jobs_rx) = sync_channel::<Batch>(SLACK);
+        let jobs_rx = Arc::new(Mutex::new(jobs_rx));
+        let (to_writer, writer_rx) = sync_channel::<ToWriter>(n + SLACK);
+        let summary_channel = encoding.channels[&Topic::Summary];
         let writer = std::thread::Builder::new()
             .name("archive-writer".into())
-            .spawn(move || sink.serve(encoded_rx, reuse))
+            .spawn(move || write_in_order(file, writer_rx, summary_channel, zstd))
             .context("starting the archive writer")?;
-        let thread = std::thread::Builder::new()
-            .name("archive-encoder".into())
-            .spawn(move || {
-                let encoding = encoder.serve(jobs_rx, recycle, encoded, reuse_rx);
-                let writing = writer
-                    .join()
-                    .unwrap_or_else(|_| Err(anyhow!("the archive writer panicked")));
-                // The writer's error is the cause when both failed.
-                writing.and(encoding)
-            })
-            .context("starting the archive encoder")?;
+        let mut workers = Vec::with_capacity(n);
+        for k in 0..n {
+            let (encoding, jobs, recycle, out) = (
+                encoding.clone(),
+                jobs_rx.clone(),
+                recycle.clone(),
+                to_writer.clone(),
+            );
+            let worker = std::thread::Builder::new()
+                .name(format!("archive-chunks-{k}"))
+                .spawn(move || encoding.serve(&jobs, &recycle, &out))
+                .context("starting an archive worker")?;
+            workers.push(worker);
+        }
         let free_surface = (0..model.mesh().len())
             .filter(|&i| model.mesh().is_free(i))
             .collect();
         Ok(ArchiveWriter {
             every: options.every.max(1),
             free_surface,
+            batch: Vec::with_capacity(STEPS_PER_CHUNK),
+            archived: 0,
+            chunks: 0,
+            peaks: Peaks::default(),
+            scales: model.scales,
+            steps_planned: model.steps(),
+            dt_ns: options_dt_ns(model.config.time.step),
+            last: (0, 0.0),
             jobs: Some(jobs),
+            to_writer: Some(to_writer),
             recycled,
-            thread: Some(thread),
+            workers,
+            writer: Some(writer),
         })
     }
 
-    /// The writer thread's error, once it has stopped.
-    fn failure(&mut self) -> anyhow::Error {
-        self.jobs = None;
-        match self.thread.take().map(|t| t.join()) {
-            Some(Ok(Err(e))) => e.context("writing the archive"),
-            Some(Err(_)) => anyhow!("the archive writer panicked"),
-            _ => anyhow!("the archive writer stopped"),
+    /// Hand the filled batch to a worker.
+    fn send_batch(&mut self) -> anyhow::Result<()> {
+        let steps = std::mem::replace(&mut self.batch, Vec::with_capacity(STEPS_PER_CHUNK));
+        let batch = Batch {
+            chunk: self.chunks,
+            first: self.archived - steps.len(),
+            steps,
+        };
+        self.chunks += 1;
+        match self.jobs.as_ref().map(|j| j.send(batch)) {
+            Some(Ok(())) => Ok(()),
+            _ => Err(self.stop()),
         }
+    }
+
+    /// Close the queues, wait for every thread and return the first cause
+    /// of failure (the writer's first: a full disk stops everything).
+    fn stop(&mut self) -> anyhow::Error {
+        self.jobs = None;
+        self.to_writer = None;
+        self.join()
+            .err()
+            .unwrap_or_else(|| anyhow!("the archive writer stopped"))
+    }
+
+    fn join(&mut self) -> anyhow::Result<()> {
+        let panicked = |_| Err(anyhow!("an archive thread panicked"));
+        let workers: Vec<_> = self
+            .workers
+            .drain(..)
+            .map(|w| w.join().unwrap_or_else(panicked))
+            .collect();
+        if let Some(w) = self.writer.take() {
+            w.join()
+                .unwrap_or_else(panicked)
+                .context("writing the archive")?;
+        }
+        workers
+            .into_iter()
+            .collect::<anyhow::Result<()>>()
+            .context("encoding the archive")
     }
 }
 
 impl Observer for ArchiveWriter {
     fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
-        if frame.obs.step % self.every != 0 {
+        let o = frame.obs;
+        if o.step % self.every != 0 {
             return Ok(());
         }
         let Ok(mut snap) = self.recycled.recv() else {
-            return Err(self.failure());
+            return Err(self.stop());
         };
-        snap.obs.assign(frame.obs);
+        snap.obs.assign(o);
         copy_selected(&mut snap.phi, &frame.water.phi, &self.free_surface);
         copy_selected(&mut snap.phi_dot, &frame.water.phi_dot, &self.free_surface);
-        let sent = self.jobs.as_ref().map(|j| j.send(Job::Step(snap)));
-        match sent {
-            Some(Ok(())) => Ok(()),
-            _ => Err(self.failure()),
+        self.peaks.update(&headline_of(o, self.scales));
+        self.last = (o.step, o.t);
+        self.archived += 1;
+        self.batch.push(snap);
+        if self.batch.len() == STEPS_PER_CHUNK {
+            self.send_batch()?;
         }
+        Ok(())
     }
 
     fn finish(&mut self, end: &RunEnd) -> anyhow::Result<()> {
-        let Some(jobs) = self.jobs.take() else {
-            return Err(self.failure());
-        };
-        if jobs.send(Job::Finish(end.clone())).is_err() {
-            return Err(self.failure());
+        if self.jobs.is_none() {
+            return Err(self.stop());
         }
-        drop(jobs);
-        match self.thread.take().map(|t| t.join()) {
-            Some(Ok(r)) => r,
-            Some(Err(_)) => Err(anyhow!("the archive writer panicked")),
-            None => Ok(()),
+        if !self.batch.is_empty() {
+            self.send_batch()?;
+        }
+        let finish = ToWriter::Finish {
+            chunks: self.chunks,
+            time_ns: self.last.0 as u64 * self.dt_ns,
+            summary: self.summary(end)?,
+        };
+        // Closing the job queue lets the workers end once it is empty.
+        self.jobs = None;
+        let sent = self.to_writer.take().map(|w| w.send(finish));
+        let joined = self.join();
+        match sent {
+            Some(Ok(())) => joined,
+            _ => Err(joined
+                .err()
+                .unwrap_or_else(|| anyhow!("the archive writer stopped"))),
         }
     }
 }
@@ -231,12 +306,11 @@ impl Observer for ArchiveWriter {
 impl Drop for ArchiveWriter {
     fn drop(&mut self) {
         // A run that never reached `finish` (a panic elsewhere): close the
-        // queue so the writer thread ends; the file stays a valid stream of
-        // whole chunks.
+        // queues so the threads end; the file keeps the chunks written and
+        // gets its summary section.
         self.jobs = None;
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
+        self.to_writer = None;
+        let _ = self.join();
     }
 }
 
@@ -245,283 +319,241 @@ fn copy_selected(dst: &mut Vec<f64>, src: &[f64], idx: &[usize]) {
     dst.extend(idx.iter().map(|&i| src[i]));
 }
 
-/// Encoded messages of one step, or the end of the file.
-enum Encoded {
-    Step(usize, Vec<(Topic, Vec<u8>)>),
-    Finish(usize, Vec<u8>),
-}
-
-/// The MCAP writer's thread: messages in, compressed chunks out.
-struct Sink {
-    w: Writer<BufWriter<File>>,
-    steps_in_chunk: usize,
-    channels: BTreeMap<Topic, u16>,
-    sequence: BTreeMap<u16, u32>,
-    dt_ns: u64,
-}
-
-impl Sink {
-    fn serve(
-        mut self,
-        rx: Receiver<Encoded>,
-        reuse: SyncSender<Vec<(Topic, Vec<u8>)>>,
-    ) -> anyhow::Result<()> {
-        while let Ok(job) = rx.recv() {
-            match job {
-                Encoded::Step(step, msgs) => {
-                    for (topic, data) in &msgs {
-                        self.put(*topic, step, data)?;
-                    }
-                    let _ = reuse.send(msgs);
-                    // Close the chunk every few steps: a killed run then
-                    // loses at most those steps to the unfinished chunk.
-                    self.steps_in_chunk += 1;
-                    if self.steps_in_chunk == STEPS_PER_CHUNK {
-                        self.w.flush()?;
-                        self.steps_in_chunk = 0;
-                    }
-                }
-                Encoded::Finish(step, summary) => {
-                    self.put(Topic::Summary, step, &summary)?;
-                    self.w.finish()?;
-                    return Ok(());
-                }
-            }
-        }
-        // The run went away without `finish`: end the file cleanly.
-        self.w.finish()?;
-        Ok(())
-    }
-
-    /// Write one JSON message on `topic` at `step`.
-    fn put(&mut self, topic: Topic, step: usize, data: &[u8]) -> anyhow::Result<()> {
-        let Some(&channel) = self.channels.get(&topic) else {
-            return Ok(());
-        };
-        let seq = self.sequence.entry(channel).or_insert(0);
-        let time = step as u64 * self.dt_ns;
-        self.w.write_to_known_channel(
-            &MessageHeader {
-                channel_id: channel,
-                sequence: *seq,
-                log_time: time,
-                publish_time: time,
-            },
-            data,
-        )?;
-        *seq += 1;
-        Ok(())
-    }
-}
-
-/// The encoder's thread: snapshots in, JSON messages out.
-struct Encoder {
-    topics: BTreeSet<Topic>,
-    scales: Scales,
-    gravity: f64,
-    z0: f64,
-    peaks: Peaks,
-    steps_planned: usize,
-    /// (step, t) of the last archived step.
-    last: (usize, f64),
-}
-
-/// Append `msg` as JSON for `topic` to `out`, reusing a buffer already there.
-fn encode<T: Serialize>(
-    out: &mut Vec<(Topic, Vec<u8>)>,
-    k: &mut usize,
-    topic: Topic,
-    msg: &T,
+/// The writer thread: chunks in, in any order; the file out, in order.
+fn write_in_order(
+    mut file: McapFile<BufWriter<File>>,
+    rx: Receiver<ToWriter>,
+    summary_channel: u16,
+    mut zstd: Compressor,
 ) -> anyhow::Result<()> {
-    if *k == out.len() {
-        out.push((topic, Vec::new()));
+    let mut waiting = BTreeMap::new();
+    let mut next = 0;
+    let mut finish = None;
+    while let Ok(message) = rx.recv() {
+        match message {
+            ToWriter::Chunk(k, chunk) => {
+                waiting.insert(k, chunk);
+            }
+            ToWriter::Finish {
+                chunks,
+                time_ns,
+                summary,
+            } => finish = Some((chunks, time_ns, summary)),
+        }
+        while let Some(chunk) = waiting.remove(&next) {
+            file.chunk(*chunk)?;
+            next += 1;
+        }
+        if finish.as_ref().is_some_and(|f| f.0 == next) {
+            break;
+        }
     }
-    let slot = &mut out[*k];
-    slot.0 = topic;
-    slot.1.clear();
-    serde_json::to_writer(&mut slot.1, msg)?;
-    *k += 1;
+    // Without a finish (the run went away, or a worker failed) the file
+    // ends after the last chunk that has all its predecessors.
+    if let Some((chunks, time_ns, summary)) = finish {
+        if chunks == next {
+            let mut last = ChunkBuilder::new();
+            last.message(summary_channel, 0, time_ns, |b| {
+                b.extend_from_slice(&summary);
+                anyhow::Ok(())
+            })?;
+            file.chunk(last.seal(&mut zstd)?)?;
+        }
+    }
+    file.finish()?;
     Ok(())
 }
 
-impl Encoder {
+/// Where a step's messages go: channel by topic, sequence and time.
+struct Place<'a> {
+    channels: &'a BTreeMap<Topic, u16>,
+    sequence: u32,
+    time: u64,
+}
+
+impl Place<'_> {
+    /// Append `msg` as JSON on `topic`'s channel, if it is archived.
+    fn put<T: Serialize>(
+        &self,
+        chunk: &mut ChunkBuilder,
+        topic: Topic,
+        msg: &T,
+    ) -> serde_json::Result<()> {
+        match self.channels.get(&topic) {
+            Some(&channel) => chunk.message(channel, self.sequence, self.time, |b| {
+                serde_json::to_writer(b, msg)
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// What a worker needs to encode a step.
+struct Encoding {
+    channels: BTreeMap<Topic, u16>,
+    scales: Scales,
+    gravity: f64,
+    z0: f64,
+    dt_ns: u64,
+}
+
+impl Encoding {
+    /// A worker: batches of steps in, sealed chunks out.
     fn serve(
-        mut self,
-        jobs: Receiver<Job>,
-        recycle: SyncSender<Box<Snapshot>>,
-        out: SyncSender<Encoded>,
-        reuse: Receiver<Vec<(Topic, Vec<u8>)>>,
+        &self,
+        jobs: &Mutex<Receiver<Batch>>,
+        recycle: &SyncSender<Snapshot>,
+        out: &SyncSender<ToWriter>,
     ) -> anyhow::Result<()> {
-        while let Ok(job) = jobs.recv() {
-            match job {
-                Job::Step(snap) => {
-                    let Ok(mut msgs) = reuse.recv() else {
-                        return Err(anyhow!("the archive writer stopped"));
-                    };
-                    self.step(&snap, &mut msgs)?;
-                    let step = snap.obs.step;
-                    // The observer may already be gone (run over): fine.
-                    let _ = recycle.send(snap);
-                    if out.send(Encoded::Step(step, msgs)).is_err() {
-                        return Err(anyhow!("the archive writer stopped"));
-                    }
-                }
-                Job::Finish(end) => {
-                    let summary = self.summary(&end)?;
-                    if out.send(Encoded::Finish(self.last.0, summary)).is_err() {
-                        return Err(anyhow!("the archive writer stopped"));
-                    }
-                    return Ok(());
-                }
+        let mut zstd = Compressor::new()?;
+        let mut chunk = ChunkBuilder::new();
+        loop {
+            let job = jobs
+                .lock()
+                .map_err(|_| anyhow!("an archive worker panicked"))?
+                .recv();
+            let Ok(batch) = job else {
+                return Ok(()); // the run is over
+            };
+            for (k, snap) in batch.steps.into_iter().enumerate() {
+                self.step(&snap, (batch.first + k) as u32, &mut chunk)?;
+                // The observer may already be gone (run over): fine.
+                let _ = recycle.send(snap);
+            }
+            let sealed = chunk.seal(&mut zstd)?;
+            if out
+                .send(ToWriter::Chunk(batch.chunk, Box::new(sealed)))
+                .is_err()
+            {
+                return Err(anyhow!("the archive writer stopped"));
             }
         }
-        Ok(())
     }
 
-    fn step(&mut self, s: &Snapshot, out: &mut Vec<(Topic, Vec<u8>)>) -> anyhow::Result<()> {
+    /// Append the step's message on every archived topic to `chunk`.
+    fn step(&self, s: &Snapshot, sequence: u32, chunk: &mut ChunkBuilder) -> anyhow::Result<()> {
         let o = &s.obs;
         let sc = self.scales;
         let (step, t) = (o.step, o.t);
-        self.last = (step, t);
-        self.peaks.update(&headline_of(o, sc));
-        let mut k = 0;
-        let on = |t: Topic| self.topics.contains(&t);
-        if on(Topic::FloatingBeam) {
-            encode(
-                out,
-                &mut k,
-                Topic::FloatingBeam,
-                &FloatingBeamMsg {
-                    t,
-                    step,
-                    w_points: &o.w_points,
-                    w_dot_points: &o.w_dot_points,
-                    w_centres: &o.w_centres,
-                    w_dot_centres: &o.w_dot_centres,
-                    w_mid: o.w_mid,
-                    w_mid_over_d: o.w_mid / sc.length,
-                },
-            )?;
-        }
-        if on(Topic::LandingBeam) {
-            encode(
-                out,
-                &mut k,
-                Topic::LandingBeam,
-                &LandingBeamMsg {
-                    t,
-                    step,
-                    w: &o.landing_w,
-                    w_dot: &o.landing_w_dot,
-                    w_centre: o.landing_z,
-                    x_centre: o.x_contact,
-                    z_centre: self.z0 + o.landing_z,
-                    z_mid_over_d: o.landing_z / sc.length,
-                },
-            )?;
-        }
-        if on(Topic::Pressure) {
-            encode(
-                out,
-                &mut k,
-                Topic::Pressure,
-                &PressureMsg {
-                    t,
-                    step,
-                    hydrodynamic: &o.p_hydrodynamic,
-                    hydrostatic: &o.p_hydrostatic,
-                    total: &o.p_total,
-                    mid: o.p_mid,
-                    mid_over_p0: o.p_mid / sc.pressure,
-                },
-            )?;
-        }
-        if on(Topic::FreeSurface) {
-            let eta = Eta(&s.phi_dot, self.gravity);
-            encode(
-                out,
-                &mut k,
-                Topic::FreeSurface,
-                &FreeSurfaceMsg {
-                    t,
-                    step,
-                    phi: &s.phi,
-                    phi_dot: &s.phi_dot,
-                    eta,
-                },
-            )?;
-        }
-        if on(Topic::Gear) {
-            encode(
-                out,
-                &mut k,
-                Topic::Gear,
-                &GearMsg {
-                    t,
-                    step,
-                    x_contact: o.x_contact,
-                    v_contact: o.v_contact,
-                    spring: o.fi_spring,
-                    damper: o.fi_damper,
-                    force: o.fi(),
-                    compression: o.compression,
-                    force_over_f0: o.fi() / sc.force,
-                },
-            )?;
-        }
-        if on(Topic::Loads) {
-            encode(
-                out,
-                &mut k,
-                Topic::Loads,
-                &LoadsMsg {
-                    t,
-                    step,
-                    fd: o.fd(),
-                    fd_hydrodynamic: o.fd_parts.0,
-                    fd_hydrostatic: o.fd_parts.1,
-                    td: o.td(),
-                    td_hydrodynamic: o.td_parts.0,
-                    td_hydrostatic: o.td_parts.1,
-                    fd_over_f0: o.fd() / sc.force,
-                    td_over_t0: o.td() / sc.moment,
-                },
-            )?;
-        }
-        if on(Topic::Modal) {
-            encode(
-                out,
-                &mut k,
-                Topic::Modal,
-                &ModalMsg {
-                    t,
-                    step,
-                    q: &o.q,
-                    q_dot: &o.q_dot,
-                    q_ddot: &o.q_ddot,
-                    big_q: &o.big_q,
-                    big_q_dot: &o.big_q_dot,
-                    big_q_ddot: &o.big_q_ddot,
-                },
-            )?;
-        }
-        if on(Topic::Energy) {
-            encode(
-                out,
-                &mut k,
-                Topic::Energy,
-                &EnergyMsg {
-                    t,
-                    step,
-                    energy: o.energy,
-                },
-            )?;
-        }
-        out.truncate(k);
+        let at = Place {
+            channels: &self.channels,
+            sequence,
+            time: step as u64 * self.dt_ns,
+        };
+        at.put(
+            chunk,
+            Topic::FloatingBeam,
+            &FloatingBeamMsg {
+                t,
+                step,
+                w_points: &o.w_points,
+                w_dot_points: &o.w_dot_points,
+                w_centres: &o.w_centres,
+                w_dot_centres: &o.w_dot_centres,
+                w_mid: o.w_mid,
+                w_mid_over_d: o.w_mid / sc.length,
+            },
+        )?;
+        at.put(
+            chunk,
+            Topic::LandingBeam,
+            &LandingBeamMsg {
+                t,
+                step,
+                w: &o.landing_w,
+                w_dot: &o.landing_w_dot,
+                w_centre: o.landing_z,
+                x_centre: o.x_contact,
+                z_centre: self.z0 + o.landing_z,
+                z_mid_over_d: o.landing_z / sc.length,
+            },
+        )?;
+        at.put(
+            chunk,
+            Topic::Pressure,
+            &PressureMsg {
+                t,
+                step,
+                hydrodynamic: &o.p_hydrodynamic,
+                hydrostatic: &o.p_hydrostatic,
+                total: &o.p_total,
+                mid: o.p_mid,
+                mid_over_p0: o.p_mid / sc.pressure,
+            },
+        )?;
+        let eta = Eta(&s.phi_dot, self.gravity);
+        at.put(
+            chunk,
+            Topic::FreeSurface,
+            &FreeSurfaceMsg {
+                t,
+                step,
+                phi: &s.phi,
+                phi_dot: &s.phi_dot,
+                eta,
+            },
+        )?;
+        at.put(
+            chunk,
+            Topic::Gear,
+            &GearMsg {
+                t,
+                step,
+                x_contact: o.x_contact,
+                v_contact: o.v_contact,
+                spring: o.fi_spring,
+                damper: o.fi_damper,
+                force: o.fi(),
+                compression: o.compression,
+                force_over_f0: o.fi() / sc.force,
+            },
+        )?;
+        at.put(
+            chunk,
+            Topic::Loads,
+            &LoadsMsg {
+                t,
+                step,
+                fd: o.fd(),
+                fd_hydrodynamic: o.fd_parts.0,
+                fd_hydrostatic: o.fd_parts.1,
+                td: o.td(),
+                td_hydrodynamic: o.td_parts.0,
+                td_hydrostatic: o.td_parts.1,
+                fd_over_f0: o.fd() / sc.force,
+                td_over_t0: o.td() / sc.moment,
+            },
+        )?;
+        at.put(
+            chunk,
+            Topic::Modal,
+            &ModalMsg {
+                t,
+                step,
+                q: &o.q,
+                q_dot: &o.q_dot,
+                q_ddot: &o.q_ddot,
+                big_q: &o.big_q,
+                big_q_dot: &o.big_q_dot,
+                big_q_ddot: &o.big_q_ddot,
+            },
+        )?;
+        at.put(
+            chunk,
+            Topic::Energy,
+            &EnergyMsg {
+                t,
+                step,
+                energy: o.energy,
+            },
+        )?;
         Ok(())
     }
+}
 
-    fn summary(&mut self, end: &RunEnd) -> anyhow::Result<Vec<u8>> {
+impl ArchiveWriter {
+    /// The /summary message.
+    fn summary(&self, end: &RunEnd) -> anyhow::Result<Vec<u8>> {
         let (kind, steps_done, diverged, cause) = match end {
             RunEnd::Completed { steps } => ("completed", *steps, None, None),
             RunEnd::Interrupted { steps } => ("interrupted", *steps, None, None),

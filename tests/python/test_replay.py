@@ -186,7 +186,7 @@ def other_archive(binary, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def multi_chunk_archive(binary, tmp_path_factory):
-    """2 s on a 300-element-a-side surface: four chunks, so a cut keeps some."""
+    """2 s on a 300-element-a-side surface: many chunks, so a cut keeps some."""
     tmp = tmp_path_factory.mktemp("multi")
     config = json.loads(small_config(tmp).read_text())
     config["water"]["free_surface_elements_per_side"] = 300
@@ -485,6 +485,8 @@ def _chunks_before(path, cut):
     with open(path, "rb") as f:
         channels = {}
         for record in StreamReader(f, emit_chunks=True).records:
+            if type(record).__name__ == "Channel":  # channels may precede the chunks or be inside them
+                channels[record.id] = record.topic
             if not isinstance(record, Chunk):
                 continue
             if f.tell() > cut:
@@ -499,9 +501,11 @@ def _chunks_before(path, cut):
 
 def test_a_truncated_archive_replays_what_it_holds_and_says_so(multi_chunk_archive, tmp_path):
     with open(multi_chunk_archive, "rb") as f:
-        chunks = sorted(make_reader(f).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
-    last = chunks[-1]
-    cut = last.chunk_start_offset + last.chunk_length // 2  # inside the last chunk, as a killed run leaves it
+        summary = make_reader(f).get_summary()
+    gear = next(c.id for c in summary.channels.values() if c.topic == "/gear")
+    steps = [c for c in summary.chunk_indexes if gear in c.message_index_offsets]
+    last = max(steps, key=lambda c: c.chunk_start_offset)
+    cut = last.chunk_start_offset + last.chunk_length // 2  # inside the last chunk of steps, as a killed run leaves it
     cut_file = tmp_path / "killed.mcap"
     cut_file.write_bytes(multi_chunk_archive.read_bytes()[:cut])
     expected = _chunks_before(multi_chunk_archive, cut)
