@@ -2,8 +2,9 @@
 //! several threads at once) and then written in order.
 //!
 //! The `mcap` crate's writer compresses each chunk on the thread that
-//! writes it, so on the §7.2 run (147 MB of JSON) zstd alone was the
-//! critical path. Here a [`ChunkBuilder`] holds a chunk's message records
+//! writes it (zstd's own worker threads split one chunk at a time and
+//! gave no speed on two cores), so on the §7.2 run (147 MB of JSON) zstd
+//! alone was the critical path. Here a [`ChunkBuilder`] holds a chunk's message records
 //! and index; [`ChunkBuilder::seal`] compresses it into a [`Chunk`], which
 //! [`McapFile::chunk`] writes with its message indexes. Every record's body
 //! layout comes from `mcap::records` (serialised with `binrw`, as the
@@ -43,6 +44,7 @@ const MESSAGE_PREFIX: usize = 1 + 8 + 2 + 4 + 8 + 8;
 pub struct Compressor(zstd::bulk::Compressor<'static>);
 
 impl Compressor {
+    /// A compressor with the settings above.
     pub fn new() -> io::Result<Compressor> {
         use zstd::zstd_safe::{CParameter, ParamSwitch};
         let mut c = zstd::bulk::Compressor::new(-4)?;
