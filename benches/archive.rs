@@ -38,12 +38,22 @@ fn main() {
         bytes = std::fs::metadata(&path).expect("archive").len();
     }
     let best = |v: &[f64]| v.iter().cloned().fold(f64::INFINITY, f64::min);
+    let median = |v: &[f64]| {
+        let mut v = v.to_vec();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
     let (p, a) = (best(&plain), best(&archived));
+    let (pm, am) = (median(&plain), median(&archived));
     let steps = config.steps() as f64 + 1.0;
-    println!("§7.2, 1000 steps, every topic at every step ({repeats} runs each, best):");
+    println!("§7.2, 1000 steps, every topic at every step ({repeats} runs each, alternated):");
     println!(
-        "  without archive {p:.3} s, with archive {a:.3} s, ratio {:.2}",
+        "  best:   without archive {p:.3} s, with archive {a:.3} s, ratio {:.2}",
         a / p
+    );
+    println!(
+        "  median: without archive {pm:.3} s, with archive {am:.3} s, ratio {:.2}",
+        am / pm
     );
     println!(
         "  archive {:.1} MB, {:.0} bytes/step, written at {:.1} MB/s of run time",

@@ -627,3 +627,31 @@ fn the_file_passes_the_mcap_crates_strict_readers() {
         assert_eq!(seq, (0..seq.len() as u32).collect::<Vec<_>>(), "{topic}");
     }
 }
+
+/// A write that fails (here a full device) ends the run with the file's
+/// name and the system's reason.
+#[test]
+fn a_failed_write_names_the_file() {
+    let full = Path::new("/dev/full");
+    if !full.exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    let cfg = write_config(&small(), "full.json");
+    let o = bin()
+        .args([
+            "run",
+            cfg.to_str().unwrap(),
+            "-o",
+            "/dev/full",
+            "--force",
+            "-q",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("writing /dev/full"), "{err}");
+    assert!(err.contains("No space left on device"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

@@ -95,6 +95,7 @@ pub struct ArchiveWriter {
     recycled: Receiver<Snapshot>,
     workers: Vec<JoinHandle<anyhow::Result<()>>>,
     writer: Option<JoinHandle<anyhow::Result<()>>>,
+    path: std::path::PathBuf,
 }
 
 impl ArchiveWriter {
@@ -119,42 +120,8 @@ impl ArchiveWriter {
                 anyhow!("cannot create {}: {e}", path.display())
             }
         })?;
-        let config_json = serde_json::to_vec_pretty(&model.config).expect("config serialises");
-        let library = concat!("landing-fsi ", env!("CARGO_PKG_VERSION"));
-        let mut file = McapFile::create(
-            BufWriter::with_capacity(1 << 16, file),
-            "landing-fsi",
-            library,
-        )?;
-        let mut channels = BTreeMap::new();
-        for topic in Topic::ALL {
-            let wanted =
-                matches!(topic, Topic::Mesh | Topic::Summary) || options.topics.contains(&topic);
-            if !wanted {
-                continue;
-            }
-            let id = channels.len() as u16 + 1;
-            file.schema(
-                id,
-                &topic.schema_name(),
-                "jsonschema",
-                topic.schema().as_bytes(),
-            )?;
-            file.channel(id, id, &topic.path(), "json")?;
-            channels.insert(topic, id);
-        }
-        file.metadata(&Metadata {
-            name: METADATA_NAME.into(),
-            metadata: metadata(model, &config_json, options),
-        })?;
-        file.attachment(CONFIG_ATTACHMENT, "application/json", &config_json)?;
-        let mut zstd = Compressor::new()?;
-        let mut mesh = ChunkBuilder::new();
-        mesh.message(channels[&Topic::Mesh], 0, 0, |b| {
-            serde_json::to_writer(b, &mesh_message(model))
-        })?;
-        file.chunk(mesh.seal(&mut zstd)?)?;
-
+        let (file, channels, zstd) = write_head(file, model, options)
+            .with_context(|| format!("writing {}", path.display()))?;
         let encoding = Arc::new(Encoding {
             channels,
             scales: model.scales,
@@ -209,6 +176,7 @@ impl ArchiveWriter {
             recycled,
             workers,
             writer: Some(writer),
+            path: path.to_path_buf(),
         })
     }
 
@@ -247,7 +215,7 @@ impl ArchiveWriter {
         if let Some(w) = self.writer.take() {
             w.join()
                 .unwrap_or_else(panicked)
-                .context("writing the archive")?;
+                .with_context(|| format!("writing {}", self.path.display()))?;
         }
         workers
             .into_iter()
@@ -314,6 +282,53 @@ impl Drop for ArchiveWriter {
     }
 }
 
+type ArchiveFile = McapFile<BufWriter<File>>;
+
+/// The file up to and including /mesh: header, schemas and channels,
+/// metadata, the resolved configuration, and the mesh's chunk (flushed).
+fn write_head(
+    out: File,
+    model: &Model,
+    options: &ArchiveOptions,
+) -> anyhow::Result<(ArchiveFile, BTreeMap<Topic, u16>, Compressor)> {
+    let config_json = serde_json::to_vec_pretty(&model.config).expect("config serialises");
+    let library = concat!("landing-fsi ", env!("CARGO_PKG_VERSION"));
+    let mut file = McapFile::create(
+        BufWriter::with_capacity(1 << 16, out),
+        "landing-fsi",
+        library,
+    )?;
+    let mut channels = BTreeMap::new();
+    for topic in Topic::ALL {
+        let wanted =
+            matches!(topic, Topic::Mesh | Topic::Summary) || options.topics.contains(&topic);
+        if !wanted {
+            continue;
+        }
+        let id = channels.len() as u16 + 1;
+        file.schema(
+            id,
+            &topic.schema_name(),
+            "jsonschema",
+            topic.schema().as_bytes(),
+        )?;
+        file.channel(id, id, &topic.path(), "json")?;
+        channels.insert(topic, id);
+    }
+    file.metadata(&Metadata {
+        name: METADATA_NAME.into(),
+        metadata: metadata(model, &config_json, options),
+    })?;
+    file.attachment(CONFIG_ATTACHMENT, "application/json", &config_json)?;
+    let mut zstd = Compressor::new()?;
+    let mut mesh = ChunkBuilder::new();
+    mesh.message(channels[&Topic::Mesh], 0, 0, |b| {
+        serde_json::to_writer(b, &mesh_message(model))
+    })?;
+    file.chunk(mesh.seal(&mut zstd)?)?;
+    Ok((file, channels, zstd))
+}
+
 fn copy_selected(dst: &mut Vec<f64>, src: &[f64], idx: &[usize]) {
     dst.clear();
     dst.extend(idx.iter().map(|&i| src[i]));
@@ -321,7 +336,7 @@ fn copy_selected(dst: &mut Vec<f64>, src: &[f64], idx: &[usize]) {
 
 /// The writer thread: chunks in, in any order; the file out, in order.
 fn write_in_order(
-    mut file: McapFile<BufWriter<File>>,
+    mut file: ArchiveFile,
     rx: Receiver<ToWriter>,
     summary_channel: u16,
     mut zstd: Compressor,
