@@ -16,7 +16,7 @@ use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs::File;
 use std::io::BufWriter;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
@@ -39,8 +39,9 @@ impl Default for ArchiveOptions {
     }
 }
 
-/// Archived steps per MCAP chunk: what a killed run can lose, and enough
-/// to compress well (§7.2: about 3 MB of JSON per chunk).
+/// Archived steps per MCAP chunk: small, because a killed run loses the
+/// chunk being filled and the few still being encoded; large enough to
+/// compress well (§7.2: about 3 MB of JSON per chunk).
 const STEPS_PER_CHUNK: usize = 20;
 
 /// Chunks in flight per worker beyond the one it works on: enough to ride
@@ -95,7 +96,7 @@ pub struct ArchiveWriter {
     recycled: Receiver<Snapshot>,
     workers: Vec<JoinHandle<anyhow::Result<()>>>,
     writer: Option<JoinHandle<anyhow::Result<()>>>,
-    path: std::path::PathBuf,
+    path: PathBuf,
 }
 
 impl ArchiveWriter {
