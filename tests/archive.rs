@@ -655,3 +655,66 @@ fn a_failed_write_names_the_file() {
     assert!(err.contains("No space left on device"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// Fails at one step, like a history file on a full disk.
+struct FailAt(usize);
+impl Observer for FailAt {
+    fn observe(&mut self, f: &Frame<'_>) -> anyhow::Result<()> {
+        anyhow::ensure!(f.obs.step < self.0, "failing at step {}", self.0);
+        Ok(())
+    }
+}
+
+/// When another observer stops the run, the archive still holds every
+/// step it was shown (including those of the chunk being filled) and is a
+/// whole MCAP file, without /summary.
+#[test]
+fn a_run_stopped_by_another_observer_keeps_every_step() {
+    let path = temp("stopped.mcap");
+    let model = Model::new(&small()).expect("model");
+    {
+        let mut w =
+            ArchiveWriter::create(&path, &model, &ArchiveOptions::default(), true).expect("create");
+        let mut fail = FailAt(30);
+        let mut sinks = Fanout(vec![&mut w, &mut fail]);
+        let err = Simulation::new(&model)
+            .run(&mut sinks, &AtomicBool::new(false))
+            .expect_err("the second observer fails");
+        assert!(format!("{err:#}").contains("failing at step 30"));
+    }
+    let r = ArchiveReader::open(&path).expect("a whole file");
+    let msgs = by_topic(&r);
+    let steps: Vec<u64> = msgs["/gear"]
+        .iter()
+        .map(|m| m.1["step"].as_u64().unwrap())
+        .collect();
+    assert_eq!(
+        steps,
+        (0..=30).collect::<Vec<_>>(),
+        "31 steps: not cut to whole chunks"
+    );
+    assert!(!msgs.contains_key("/summary"));
+}
+
+/// With no per-step topic selected the file holds /mesh and /summary in
+/// two chunks, and no empty chunks.
+#[test]
+fn no_per_step_topic_gives_no_empty_chunks() {
+    let path = temp("bare.mcap");
+    let options = ArchiveOptions {
+        every: 1,
+        topics: Default::default(),
+    };
+    archive(&small(), &path, &options);
+    let r = ArchiveReader::open(&path).expect("archive");
+    assert_eq!(r.summary().chunk_indexes.len(), 2);
+    let stats = r.summary().stats.as_ref().expect("statistics");
+    assert_eq!(stats.message_count, 2);
+    assert_eq!(
+        (stats.message_start_time, stats.message_end_time),
+        (0, 50 * 5_000_000)
+    );
+    let msgs = by_topic(&r);
+    assert_eq!(msgs["/summary"][0].1["end"], "completed");
+    assert_eq!(msgs["/summary"][0].1["step"], 50);
+}

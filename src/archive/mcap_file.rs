@@ -67,6 +67,8 @@ pub struct ChunkBuilder {
     records: Vec<u8>,
     index: BTreeMap<u16, Vec<MessageIndexEntry>>,
     time: Option<(u64, u64)>,
+    /// zstd's output, kept from chunk to chunk.
+    compressed: Vec<u8>,
 }
 
 impl ChunkBuilder {
@@ -113,10 +115,10 @@ impl ChunkBuilder {
     /// and empty the builder for the next chunk.
     pub fn seal(&mut self, zstd: &mut Compressor) -> io::Result<Chunk> {
         let (start, end) = self.time.unwrap_or((0, 0));
-        let mut compressed =
-            Vec::with_capacity(zstd::zstd_safe::compress_bound(self.records.len()));
-        zstd.0
-            .compress_to_buffer(&self.records[..], &mut compressed)?;
+        let compressed = &mut self.compressed;
+        compressed.clear();
+        compressed.reserve(zstd::zstd_safe::compress_bound(self.records.len()));
+        zstd.0.compress_to_buffer(&self.records[..], compressed)?;
 
         let mut bytes = Vec::with_capacity(compressed.len() + 4096);
         let body_len = 8 + 8 + 8 + 4 + (4 + 4) + 8 + compressed.len();
@@ -128,7 +130,7 @@ impl ChunkBuilder {
         bytes.extend_from_slice(&crc32fast::hash(&self.records).to_le_bytes());
         put_str(&mut bytes, "zstd");
         bytes.extend_from_slice(&(compressed.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&compressed);
+        bytes.extend_from_slice(compressed);
         let chunk_length = bytes.len() as u64;
 
         let mut index_offsets = BTreeMap::new();
@@ -333,12 +335,15 @@ impl<W: Write> McapFile<W> {
             *offset += at;
         }
         let s = &mut self.stats;
-        if s.message_count == 0 {
+        if counts.is_empty() {
+            // No messages: no times to take into account.
+        } else if s.message_count == 0 {
             s.message_start_time = index.message_start_time;
             s.message_end_time = index.message_end_time;
+        } else {
+            s.message_start_time = s.message_start_time.min(index.message_start_time);
+            s.message_end_time = s.message_end_time.max(index.message_end_time);
         }
-        s.message_start_time = s.message_start_time.min(index.message_start_time);
-        s.message_end_time = s.message_end_time.max(index.message_end_time);
         for (channel, n) in counts {
             *s.channel_message_counts.entry(channel).or_insert(0) += n;
             s.message_count += n;

@@ -3,8 +3,9 @@
 //! configuration and the build that produced it inside.
 //!
 //! [`ArchiveWriter`] is an [`Observer`](crate::Observer): the solver thread
-//! copies each step into a recycled buffer and hands it to a writer thread
-//! that encodes and compresses, so archiving runs beside the solver.
+//! copies each step into a recycled buffer; worker threads encode and
+//! compress chunks of steps, and a writer thread puts them in the file in
+//! order, so archiving runs beside the solver.
 
 mod mcap_file;
 mod read;

@@ -44,8 +44,9 @@ impl Default for ArchiveOptions {
 /// compress well (§7.2: about 3 MB of JSON per chunk).
 const STEPS_PER_CHUNK: usize = 20;
 
-/// Chunks in flight per worker beyond the one it works on: enough to ride
-/// out a slow chunk, bounded so memory stays flat.
+/// Chunks queued beyond the ones the workers are encoding: enough to ride
+/// out a slow chunk. Chunks not yet written are bounded too (credits the
+/// writer returns), so memory stays flat whatever a worker or the disk do.
 const SLACK: usize = 2;
 
 /// One archived step, copied off the solver thread.
@@ -68,6 +69,11 @@ struct Batch {
 /// What the writer thread receives.
 enum ToWriter {
     Chunk(usize, Box<Chunk>),
+    /// A worker failed, on `chunk` if it had one: the file ends before it.
+    Failed {
+        chunk: Option<usize>,
+        error: anyhow::Error,
+    },
     /// The run is over after `chunks` chunks; /summary at `time_ns`.
     Finish {
         chunks: usize,
@@ -91,9 +97,13 @@ pub struct ArchiveWriter {
     dt_ns: u64,
     /// (step, t) of the last archived step.
     last: (usize, f64),
+    /// Whether any per-step topic is archived (else only /mesh, /summary).
+    per_step: bool,
     jobs: Option<SyncSender<Batch>>,
     to_writer: Option<SyncSender<ToWriter>>,
     recycled: Receiver<Snapshot>,
+    /// One per chunk that may be sent before the writer has written it.
+    credits: Receiver<()>,
     workers: Vec<JoinHandle<anyhow::Result<()>>>,
     writer: Option<JoinHandle<anyhow::Result<()>>>,
     path: PathBuf,
@@ -121,8 +131,20 @@ impl ArchiveWriter {
                 anyhow!("cannot create {}: {e}", path.display())
             }
         })?;
-        let (file, channels, zstd) = write_head(file, model, options)
-            .with_context(|| format!("writing {}", path.display()))?;
+        let (file, channels, zstd) = match write_head(file, model, options) {
+            Ok(head) => head,
+            Err(e) => {
+                // Leave no half-written file that would then need --force
+                // (only a regular file: never a device such as /dev/full).
+                if std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file()) {
+                    let _ = std::fs::remove_file(path);
+                }
+                return Err(e.context(format!("writing {}", path.display())));
+            }
+        };
+        let per_step = channels
+            .keys()
+            .any(|t| !matches!(t, Topic::Mesh | Topic::Summary));
         let encoding = Arc::new(Encoding {
             channels,
             scales: model.scales,
@@ -139,10 +161,15 @@ impl ArchiveWriter {
         let (jobs, jobs_rx) = sync_channel::<Batch>(SLACK);
         let jobs_rx = Arc::new(Mutex::new(jobs_rx));
         let (to_writer, writer_rx) = sync_channel::<ToWriter>(n + SLACK);
+        let in_flight = 2 * n + SLACK;
+        let (credit, credits) = sync_channel::<()>(in_flight);
+        for _ in 0..in_flight {
+            credit.send(()).expect("fresh channel");
+        }
         let summary_channel = encoding.channels[&Topic::Summary];
         let writer = std::thread::Builder::new()
             .name("archive-writer".into())
-            .spawn(move || write_in_order(file, writer_rx, summary_channel, zstd))
+            .spawn(move || write_in_order(file, writer_rx, credit, summary_channel, zstd))
             .context("starting the archive writer")?;
         let mut workers = Vec::with_capacity(n);
         for k in 0..n {
@@ -154,7 +181,26 @@ impl ArchiveWriter {
             );
             let worker = std::thread::Builder::new()
                 .name(format!("archive-chunks-{k}"))
-                .spawn(move || encoding.serve(&jobs, &recycle, &out))
+                .spawn(move || {
+                    let current = std::cell::Cell::new(None);
+                    let served = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        encoding.serve(&jobs, &recycle, &out, &current)
+                    }));
+                    let result = served.unwrap_or_else(|p| {
+                        Err(anyhow!(
+                            "an archive worker panicked: {}",
+                            panic_message(&*p)
+                        ))
+                    });
+                    // Tell the writer at once, so the run stops now.
+                    if let Err(e) = &result {
+                        let _ = out.send(ToWriter::Failed {
+                            chunk: current.get(),
+                            error: anyhow!("{e:#}"),
+                        });
+                    }
+                    result
+                })
                 .context("starting an archive worker")?;
             workers.push(worker);
         }
@@ -172,9 +218,11 @@ impl ArchiveWriter {
             steps_planned: model.steps(),
             dt_ns: options_dt_ns(model.config.time.step),
             last: (0, 0.0),
+            per_step,
             jobs: Some(jobs),
             to_writer: Some(to_writer),
             recycled,
+            credits,
             workers,
             writer: Some(writer),
             path: path.to_path_buf(),
@@ -190,6 +238,9 @@ impl ArchiveWriter {
             steps,
         };
         self.chunks += 1;
+        if self.credits.recv().is_err() {
+            return Err(self.stop()); // the writer has stopped
+        }
         match self.jobs.as_ref().map(|j| j.send(batch)) {
             Some(Ok(())) => Ok(()),
             _ => Err(self.stop()),
@@ -231,14 +282,17 @@ impl Observer for ArchiveWriter {
         if o.step % self.every != 0 {
             return Ok(());
         }
+        self.peaks.update(&headline_of(o, self.scales));
+        self.last = (o.step, o.t);
+        if !self.per_step {
+            return Ok(());
+        }
         let Ok(mut snap) = self.recycled.recv() else {
             return Err(self.stop());
         };
         snap.obs.assign(o);
         copy_selected(&mut snap.phi, &frame.water.phi, &self.free_surface);
         copy_selected(&mut snap.phi_dot, &frame.water.phi_dot, &self.free_surface);
-        self.peaks.update(&headline_of(o, self.scales));
-        self.last = (o.step, o.t);
         self.archived += 1;
         self.batch.push(snap);
         if self.batch.len() == STEPS_PER_CHUNK {
@@ -274,9 +328,12 @@ impl Observer for ArchiveWriter {
 
 impl Drop for ArchiveWriter {
     fn drop(&mut self) {
-        // A run that never reached `finish` (a panic elsewhere): close the
-        // queues so the threads end; the file keeps the chunks written and
-        // gets its summary section.
+        // A run that never reached `finish` (another observer failed, or a
+        // panic elsewhere): write the steps held, close the queues so the
+        // threads end; the file gets its summary section, without /summary.
+        if !self.batch.is_empty() && self.jobs.is_some() {
+            let _ = self.send_batch();
+        }
         self.jobs = None;
         self.to_writer = None;
         let _ = self.join();
@@ -330,6 +387,15 @@ fn write_head(
     Ok((file, channels, zstd))
 }
 
+/// What a panic said, if it said it as text.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("(no message)")
+}
+
 fn copy_selected(dst: &mut Vec<f64>, src: &[f64], idx: &[usize]) {
     dst.clear();
     dst.extend(idx.iter().map(|&i| src[i]));
@@ -339,17 +405,28 @@ fn copy_selected(dst: &mut Vec<f64>, src: &[f64], idx: &[usize]) {
 fn write_in_order(
     mut file: ArchiveFile,
     rx: Receiver<ToWriter>,
+    credit: SyncSender<()>,
     summary_channel: u16,
     mut zstd: Compressor,
 ) -> anyhow::Result<()> {
     let mut waiting = BTreeMap::new();
     let mut next = 0;
     let mut finish = None;
+    // The first chunk a worker failed on: the file ends before it.
+    let mut failed: Option<(usize, anyhow::Error)> = None;
     while let Ok(message) = rx.recv() {
         match message {
             ToWriter::Chunk(k, chunk) => {
                 waiting.insert(k, chunk);
             }
+            ToWriter::Failed { chunk, error } => match chunk {
+                Some(k) if failed.as_ref().is_none_or(|f| k < f.0) => failed = Some((k, error)),
+                Some(_) => {}
+                None => {
+                    file.finish()?;
+                    return Err(error);
+                }
+            },
             ToWriter::Finish {
                 chunks,
                 time_ns,
@@ -359,6 +436,14 @@ fn write_in_order(
         while let Some(chunk) = waiting.remove(&next) {
             file.chunk(*chunk)?;
             next += 1;
+            let _ = credit.send(());
+        }
+        // Every chunk before the failed one is in the file: end it there.
+        if let Some((k, _)) = &failed {
+            if next >= *k {
+                file.finish()?;
+                return Err(failed.expect("just matched").1);
+            }
         }
         if finish.as_ref().is_some_and(|f| f.0 == next) {
             break;
@@ -366,6 +451,10 @@ fn write_in_order(
     }
     // Without a finish (the run went away, or a worker failed) the file
     // ends after the last chunk that has all its predecessors.
+    if let Some((_, error)) = failed {
+        file.finish()?;
+        return Err(error);
+    }
     if let Some((chunks, time_ns, summary)) = finish {
         if chunks == next {
             let mut last = ChunkBuilder::new();
@@ -420,6 +509,7 @@ impl Encoding {
         jobs: &Mutex<Receiver<Batch>>,
         recycle: &SyncSender<Snapshot>,
         out: &SyncSender<ToWriter>,
+        current: &std::cell::Cell<Option<usize>>,
     ) -> anyhow::Result<()> {
         let mut zstd = Compressor::new()?;
         let mut chunk = ChunkBuilder::new();
@@ -431,6 +521,7 @@ impl Encoding {
             let Ok(batch) = job else {
                 return Ok(()); // the run is over
             };
+            current.set(Some(batch.chunk));
             for (k, snap) in batch.steps.into_iter().enumerate() {
                 self.step(&snap, (batch.first + k) as u32, &mut chunk)?;
                 // The observer may already be gone (run over): fine.
@@ -443,6 +534,7 @@ impl Encoding {
             {
                 return Err(anyhow!("the archive writer stopped"));
             }
+            current.set(None);
         }
     }
 
