@@ -8,8 +8,10 @@
 //! and index; [`ChunkBuilder::seal`] compresses it into a [`Chunk`], which
 //! [`McapFile::chunk`] writes with its message indexes. Every record's body
 //! layout comes from `mcap::records` (serialised with `binrw`, as the
-//! crate itself does); only the framing and the order of the file are
-//! written here, after <https://mcap.dev/spec>.
+//! crate itself does), except the Message record, the one written per
+//! message, whose five fixed fields are put in the chunk buffer directly;
+//! the framing and the order of the file are written here, after
+//! <https://mcap.dev/spec>.
 //!
 //! The file is: magic, header, schemas, channels, metadata, attachments,
 //! then chunks each followed by its message indexes, data end (with the
@@ -19,8 +21,8 @@
 
 use binrw::BinWrite;
 use mcap::records::{
-    op, AttachmentHeader, AttachmentIndex, Channel, ChunkIndex, Header, MessageIndexEntry,
-    Metadata, MetadataIndex, SchemaHeader, Statistics, SummaryOffset,
+    op, AttachmentHeader, AttachmentIndex, Channel, ChunkHeader, ChunkIndex, Header, MessageIndex,
+    MessageIndexEntry, Metadata, MetadataIndex, SchemaHeader, Statistics, SummaryOffset,
 };
 use std::collections::BTreeMap;
 use std::io::{self, Cursor, Write};
@@ -120,33 +122,35 @@ impl ChunkBuilder {
         compressed.reserve(zstd::zstd_safe::compress_bound(self.records.len()));
         zstd.0.compress_to_buffer(&self.records[..], compressed)?;
 
-        let mut bytes = Vec::with_capacity(compressed.len() + 4096);
-        let body_len = 8 + 8 + 8 + 4 + (4 + 4) + 8 + compressed.len();
+        // The chunk record: its header as `mcap::records` lays it out (it
+        // ends with the compressed size), then the compressed records.
+        let header = body(&ChunkHeader {
+            message_start_time: start,
+            message_end_time: end,
+            uncompressed_size: self.records.len() as u64,
+            uncompressed_crc: crc32fast::hash(&self.records),
+            compression: "zstd".into(),
+            compressed_size: compressed.len() as u64,
+        });
+        let mut bytes = Vec::with_capacity(9 + header.len() + compressed.len() + 4096);
         bytes.push(op::CHUNK);
-        bytes.extend_from_slice(&(body_len as u64).to_le_bytes());
-        bytes.extend_from_slice(&start.to_le_bytes());
-        bytes.extend_from_slice(&end.to_le_bytes());
-        bytes.extend_from_slice(&(self.records.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&crc32fast::hash(&self.records).to_le_bytes());
-        put_str(&mut bytes, "zstd");
-        bytes.extend_from_slice(&(compressed.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&((header.len() + compressed.len()) as u64).to_le_bytes());
+        bytes.extend_from_slice(&header);
         bytes.extend_from_slice(compressed);
         let chunk_length = bytes.len() as u64;
 
         let mut index_offsets = BTreeMap::new();
         let mut counts = BTreeMap::new();
-        for (&channel, entries) in &self.index {
-            index_offsets.insert(channel, bytes.len() as u64);
-            counts.insert(channel, entries.len() as u64);
-            let entries_len = entries.len() * 16;
+        for (channel_id, records) in std::mem::take(&mut self.index) {
+            index_offsets.insert(channel_id, bytes.len() as u64);
+            counts.insert(channel_id, records.len() as u64);
+            let index = body(&MessageIndex {
+                channel_id,
+                records,
+            });
             bytes.push(op::MESSAGE_INDEX);
-            bytes.extend_from_slice(&((2 + 4 + entries_len) as u64).to_le_bytes());
-            bytes.extend_from_slice(&channel.to_le_bytes());
-            bytes.extend_from_slice(&(entries_len as u32).to_le_bytes());
-            for e in entries {
-                bytes.extend_from_slice(&e.log_time.to_le_bytes());
-                bytes.extend_from_slice(&e.offset.to_le_bytes());
-            }
+            bytes.extend_from_slice(&(index.len() as u64).to_le_bytes());
+            bytes.extend_from_slice(&index);
         }
         let chunk = Chunk {
             index: ChunkIndex {
@@ -164,7 +168,6 @@ impl ChunkBuilder {
             bytes,
         };
         self.records.clear();
-        self.index.clear();
         self.time = None;
         Ok(chunk)
     }
@@ -430,9 +433,4 @@ where
         .write_le(&mut c)
         .expect("serialising into memory cannot fail");
     c.into_inner()
-}
-
-fn put_str(out: &mut Vec<u8>, s: &str) {
-    out.extend_from_slice(&(s.len() as u32).to_le_bytes());
-    out.extend_from_slice(s.as_bytes());
 }
