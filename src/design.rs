@@ -35,7 +35,10 @@ struct Sampling {
 impl Sampling {
     fn new(modes: &BeamModes, x: &[f64]) -> Sampling {
         let n = modes.len();
-        let at = |order| DMatrix::from_fn(x.len(), n, |i, m| modes.derivative(m, x[i], order));
+        let d: Vec<[f64; 4]> = (0..n)
+            .flat_map(|m| x.iter().map(move |&x| modes.derivatives(m, x)))
+            .collect();
+        let at = |order: usize| DMatrix::from_fn(x.len(), n, |i, m| d[m * x.len() + i][order]);
         Sampling {
             x: x.to_vec(),
             value: at(0),

@@ -128,15 +128,17 @@ pub fn collinear_single(d: f64, len: f64, ln_r0: f64) -> f64 {
     raw - len * ln_r0
 }
 
-/// Single (m) and double layers of one mirror block between half-index
-/// rows and columns: column j stands for elements j and N − 1 − j.
+/// Single (m) and double layers of both mirror blocks (symmetric,
+/// antisymmetric) between half-index rows and columns: column j stands for
+/// elements j and N − 1 − j. Each pair of element integrals is computed
+/// once for both blocks; the middle element (N odd) belongs to the
+/// symmetric block only, which is one row and column larger there.
 fn split_layers(
     mesh: &Mesh,
     r0: f64,
     rows: std::ops::Range<usize>,
     cols: std::ops::Range<usize>,
-    anti: bool,
-) -> (Mat<f64>, Mat<f64>) {
+) -> [(Mat<f64>, Mat<f64>); 2] {
     let n = mesh.len();
     let ln_r0 = r0.ln();
     let els = &mesh.elements;
@@ -145,32 +147,38 @@ fn split_layers(
         let diag = if i == j { PI } else { 0.0 };
         (il - els[j].length * ln_r0, id - diag)
     };
-    let data: Vec<Vec<(f64, f64)>> = rows
+    let middle = |k: usize| 2 * k + 1 == n;
+    // (symmetric, antisymmetric) single and double entries.
+    let data: Vec<Vec<[f64; 4]>> = rows
         .clone()
         .into_par_iter()
         .map(|i| {
             cols.clone()
                 .map(|j| {
                     let a = entry(i, j);
-                    if 2 * j + 1 == n {
-                        a
+                    if middle(j) {
+                        [a.0, a.1, 0.0, 0.0]
                     } else {
                         let b = entry(i, n - 1 - j);
-                        if anti {
-                            (a.0 - b.0, a.1 - b.1)
-                        } else {
-                            (a.0 + b.0, a.1 + b.1)
-                        }
+                        [a.0 + b.0, a.1 + b.1, a.0 - b.0, a.1 - b.1]
                     }
                 })
                 .collect()
         })
         .collect();
     let (nr, nc) = (rows.len(), cols.len());
-    (
-        Mat::from_fn(nr, nc, |i, j| data[i][j].0),
-        Mat::from_fn(nr, nc, |i, j| data[i][j].1),
-    )
+    let last = |r: &std::ops::Range<usize>| r.end > r.start && middle(r.end - 1);
+    let (nr_a, nc_a) = (nr - usize::from(last(&rows)), nc - usize::from(last(&cols)));
+    [
+        (
+            Mat::from_fn(nr, nc, |i, j| data[i][j][0]),
+            Mat::from_fn(nr, nc, |i, j| data[i][j][1]),
+        ),
+        (
+            Mat::from_fn(nr_a, nc_a, |i, j| data[i][j][2]),
+            Mat::from_fn(nr_a, nc_a, |i, j| data[i][j][3]),
+        ),
+    ]
 }
 
 /// (T + s c U Vᵀ)⁻¹ for both signs s, T symmetric Toeplitz (Woodbury).
@@ -550,21 +558,20 @@ impl FastHistory {
             None => a4,
         };
 
-        // Structure blocks of the layers.
-        let layers = |k: usize, rows: std::ops::Range<usize>, cols: std::ops::Range<usize>| {
-            split_layers(mesh, r0, rows, cols, k == 1)
-        };
-        let mut l_sf = Vec::new();
-        let mut d_sf = Vec::new();
-        let mut d_fs = Vec::new();
-        let mut d_ss = Vec::new();
-        for (k, &nb) in sizes.iter().enumerate() {
-            let (l, d) = layers(k, nf..nb, 0..nf);
-            l_sf.push(l);
-            d_sf.push(d);
-            d_fs.push(layers(k, 0..nf, nf..nb).1);
-            d_ss.push(layers(k, nf..nb, nf..nb).1);
-        }
+        // Structure blocks of the layers (rows and columns up to the
+        // symmetric block's size; the antisymmetric block drops the middle
+        // element where there is one).
+        let nb = sizes[0];
+        let (l_sf, d_sf): (Vec<_>, Vec<_>) =
+            split_layers(mesh, r0, nf..nb, 0..nf).into_iter().unzip();
+        let d_fs: Vec<_> = split_layers(mesh, r0, 0..nf, nf..nb)
+            .into_iter()
+            .map(|(_, d)| d)
+            .collect();
+        let d_ss: Vec<_> = split_layers(mesh, r0, nf..nb, nf..nb)
+            .into_iter()
+            .map(|(_, d)| d)
+            .collect();
         let m_sf: Vec<Mat<f64>> = (0..2)
             .map(|k| {
                 Mat::from_fn(l_sf[k].nrows(), nf, |i, j| {

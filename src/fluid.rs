@@ -70,7 +70,57 @@ pub struct WaterWork {
     w_anti: Vec<f64>,
     y_sym: Vec<f64>,
     y_anti: Vec<f64>,
+    /// Q̇ of the even and of the odd modes.
+    q_even: Vec<f64>,
+    q_odd: Vec<f64>,
     fast: Option<FastWork>,
+}
+
+/// Where [`Water::c_times`] writes.
+enum Target<'a> {
+    /// The work's `w_full`.
+    WFull,
+    /// A vector of N.
+    Phi(&'a mut [f64]),
+}
+
+/// C by parity (see [`Water`]'s `c_split`).
+struct CSplit {
+    /// Even (symmetric) modes, in mode order.
+    even: Vec<usize>,
+    /// Odd (antisymmetric) modes, in mode order.
+    odd: Vec<usize>,
+    /// The symmetric half of C's even columns (⌈N/2⌉ × even).
+    c_even: Mat<f64>,
+    /// The antisymmetric half of C's odd columns (⌊N/2⌋ × odd).
+    c_odd: Mat<f64>,
+}
+
+impl CSplit {
+    fn new(c: &Mat<f64>, modes: &BeamModes, mirror: &Mirror) -> CSplit {
+        let a = modes.half_length();
+        let (even, odd): (Vec<usize>, Vec<usize>) =
+            (0..modes.len()).partition(|&m| modes.value(m, a) * modes.value(m, -a) > 0.0);
+        let n = mirror.n;
+        let c_even = Mat::from_fn(mirror.n_sym(), even.len(), |i, k| {
+            let m = even[k];
+            if 2 * i + 1 == n {
+                c[(i, m)]
+            } else {
+                0.5 * (c[(i, m)] + c[(n - 1 - i, m)])
+            }
+        });
+        let c_odd = Mat::from_fn(mirror.n_anti(), odd.len(), |i, k| {
+            let m = odd[k];
+            0.5 * (c[(i, m)] - c[(n - 1 - i, m)])
+        });
+        CSplit {
+            even,
+            odd,
+            c_even,
+            c_odd,
+        }
+    }
 }
 
 /// How y = M⁻¹ G w is computed.
@@ -96,6 +146,11 @@ pub struct Water {
     operator: Operator,
     /// C = E G̃ (N × M_f).
     pub c: Mat<f64>,
+    /// C Q̇ by mirror symmetry: each mode is even or odd about X = 0, so
+    /// row N−1−i of C is row i times the mode's parity. The step reads only
+    /// the even modes' symmetric half and the odd modes' antisymmetric half
+    /// (half of C's memory traffic, which bounds the step at scale).
+    c_split: CSplit,
     /// G̃ (N × M_f), m².
     pub gtilde: Mat<f64>,
     /// C_d (M_f × N_S): ρ ∫_{l_j} f_i dX, kg/m².
@@ -172,6 +227,7 @@ impl Water {
                     .map(|z| (z.left.as_slice(), z.column_extra(scheme.a1))),
             )?;
             return Ok(Water {
+                c_split: CSplit::new(&fast.c, modes, &mirror),
                 mesh,
                 gravity,
                 density,
@@ -248,6 +304,7 @@ impl Water {
         let st = mesh.structure_range();
         let added_mass_map = Mat::from_fn(st.len(), modes.len(), |i, j| s_full[(st.start + i, j)]);
         Ok(Water {
+            c_split: CSplit::new(&c, modes, &mirror),
             mesh,
             gravity,
             density,
@@ -315,6 +372,8 @@ impl Water {
             w_anti: vec![0.0; nf],
             y_sym: vec![0.0; self.mirror.n_sym()],
             y_anti: vec![0.0; self.mirror.n_anti()],
+            q_even: vec![0.0; self.c_split.even.len()],
+            q_odd: vec![0.0; self.c_split.odd.len()],
             fast: match &self.operator {
                 Operator::Fast(f) => Some(f.work()),
                 Operator::Dense { .. } => None,
@@ -380,13 +439,8 @@ impl Water {
         if old {
             // r C Q̇₀: the old structural velocity's share of G̃ Q̇ at the
             // α-point.
-            // (accumulated in w_full, free again, by the columns of C)
-            w.w_full.iter_mut().for_each(|a| *a = 0.0);
-            for (m, &qd) in q_dot.iter().enumerate() {
-                for (a, c) in w.w_full.iter_mut().zip(self.c.col_as_slice(m)) {
-                    *a += c * qd;
-                }
-            }
+            // (into w_full, free again)
+            self.c_times(q_dot, w, Target::WFull);
             for (h, a) in w.h.iter_mut().zip(&w.w_full) {
                 *h += sc.r * a;
             }
@@ -394,16 +448,12 @@ impl Water {
     }
 
     /// Complete the step: Φ̇ = C Q̇ + h, then Φ (A.3) and Φ̈ (A.4).
-    pub fn advance(&self, s: &mut WaterState, q_dot: &[f64], w: &WaterWork) {
+    pub fn advance(&self, s: &mut WaterState, q_dot: &[f64], w: &mut WaterWork) {
         let nm = &self.scheme;
-        // Φ̇ = h + C Q̇ built in the φ slot (φ is rewritten from it below),
-        // C read by columns as it is stored; each element sums its terms
-        // in mode order, as a row-by-row loop would.
-        s.phi.copy_from_slice(&w.h);
-        for (m, &qd) in q_dot.iter().enumerate() {
-            for (p, c) in s.phi.iter_mut().zip(self.c.col_as_slice(m)) {
-                *p += c * qd;
-            }
+        // Φ̇ = h + C Q̇ built in the φ slot (φ is rewritten from it below).
+        self.c_times(q_dot, w, Target::Phi(&mut s.phi));
+        for (p, h) in s.phi.iter_mut().zip(&w.h) {
+            *p += h;
         }
         // Φ̇ into the φ̇ slot, keeping the old value for A.4.
         for i in 0..self.len() {
@@ -413,6 +463,25 @@ impl Water {
             s.phi[i] = nm.a1 * new + w.v[i];
             s.phi_ddot[i] = nm.a4 * (new - old) + nm.a5 * s.phi_ddot[i];
         }
+    }
+
+    /// `C Q̇` by parity ([`CSplit`]) into `target`, using the work's
+    /// symmetric and antisymmetric scratch (free outside the history solve).
+    fn c_times(&self, q_dot: &[f64], w: &mut WaterWork, target: Target<'_>) {
+        let cs = &self.c_split;
+        for (q, &m) in w.q_even.iter_mut().zip(&cs.even) {
+            *q = q_dot[m];
+        }
+        for (q, &m) in w.q_odd.iter_mut().zip(&cs.odd) {
+            *q = q_dot[m];
+        }
+        matvec(&mut w.y_sym, cs.c_even.as_ref(), &w.q_even);
+        matvec(&mut w.y_anti, cs.c_odd.as_ref(), &w.q_odd);
+        let out = match target {
+            Target::WFull => &mut w.w_full,
+            Target::Phi(p) => p,
+        };
+        self.mirror.join(&w.y_sym, &w.y_anti, out);
     }
 
     /// `out = C_d x` (x on the interface, out per mode), N/m per unit.
@@ -553,12 +622,16 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
     let interface: Vec<_> = mesh.elements[mesh.interface.clone()].to_vec();
     let ns = interface.len();
     let centre = Mat::from_fn(ns, nm, |j, m| modes.value(m, interface[j].centre[0]));
-    let table = Mat::from_fn(ns * nq, nm, |jq, m| {
-        let (j, q) = (jq / nq, jq % nq);
-        let e = &interface[j];
-        let xq = e.at(0.5 * e.length * gauss.nodes[q])[0];
-        modes.value(m, xq) - centre[(j, m)]
-    });
+    let tabulate = |rule: &Rule| {
+        let nq = rule.nodes.len();
+        Mat::from_fn(ns * nq, nm, |jq, m| {
+            let (j, q) = (jq / nq, jq % nq);
+            let e = &interface[j];
+            let xq = e.at(0.5 * e.length * rule.nodes[q])[0];
+            modes.value(m, xq) - centre[(j, m)]
+        })
+    };
+    let table = tabulate(&gauss);
     // Per mode: Σ_j ln R0 ∫ f_m (and the centre rule's correction).
     let constant: Vec<f64> = (0..nm)
         .map(|m| {
@@ -582,7 +655,25 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
     // (kh)¹⁶/16! < 2e-15 of the mode's size; else the modes themselves.
     let k_max = modes.roots().iter().fold(0.0f64, |m, &r| m.max(r)) / modes.half_length();
     let h_max = interface.iter().fold(0.0f64, |m, e| m.max(0.5 * e.length));
-    let lagrange = (nq == 16 && k_max * h_max <= 0.8).then(|| Lagrange::new(&gauss.nodes));
+    let smooth = k_max * h_max <= 0.8;
+    let lagrange = (nq == 16 && smooth).then(|| Lagrange::new(&gauss.nodes));
+    // Pairs at least 3 element lengths apart take 8 Gauss points where the
+    // modes are smooth: ln r is analytic in the Bernstein ellipse of
+    // parameter ρ ≥ 7 + √48 ≈ 13.9 around the element, so the rule's error
+    // is O(ρ⁻¹⁶) ≈ 5e-19, and f − f_c's degree-16 Taylor term is
+    // (kh)¹⁶/16! < 2e-15. Half the logarithms and half the product of the
+    // far field, which is most of the pairs. Closer pairs keep 16 points.
+    let far_rule = if smooth {
+        Rule::gauss(8)
+    } else {
+        gauss.clone()
+    };
+    let nq_far = far_rule.nodes.len();
+    let far_table = if smooth {
+        tabulate(&far_rule)
+    } else {
+        table.clone()
+    };
     const ROWS: usize = 128;
     // The boundary and the interface are mirror-symmetric about X = 0 and
     // each mode is even or odd: G̃ of row n−1−i is G̃ of row i times the
@@ -601,17 +692,18 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
             let mut w = Mat::<f64>::zeros(
                 nr,
                 if rule == GtildeRule::Exact {
-                    ns * nq
+                    ns * nq_far
                 } else {
                     0
                 },
             );
             let mut near: Vec<(usize, usize)> = Vec::new();
+            let mut middle: Vec<(usize, usize)> = Vec::new();
             for (r, i) in rows.clone().enumerate() {
                 let p = mesh.elements[i].centre;
                 for (j, e) in interface.iter().enumerate() {
-                    il[(r, j)] = element_integrals(p, e).0;
                     if rule != GtildeRule::Exact {
+                        il[(r, j)] = element_integrals(p, e).0;
                         continue;
                     }
                     let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
@@ -619,11 +711,23 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
                     let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
                     let h = 0.5 * e.length;
                     let dist = (u.clamp(-h, h) - u).hypot(v);
-                    if dist >= e.length {
-                        for (q, (&x, &wt)) in gauss.nodes.iter().zip(&gauss.weights).enumerate() {
+                    if dist >= 3.0 * e.length || (!smooth && dist >= e.length) {
+                        // ∫ ln r over the element is the same rule's sum.
+                        let mut int = 0.0;
+                        for (q, (&x, &wt)) in
+                            far_rule.nodes.iter().zip(&far_rule.weights).enumerate()
+                        {
                             let s = h * x;
-                            w[(r, j * nq + q)] = wt * h * 0.5 * ((s - u) * (s - u) + v * v).ln();
+                            let wq = wt * h * 0.5 * ((s - u) * (s - u) + v * v).ln();
+                            w[(r, j * nq_far + q)] = wq;
+                            int += wq;
                         }
+                        il[(r, j)] = int;
+                        continue;
+                    }
+                    il[(r, j)] = element_integrals(p, e).0;
+                    if dist >= e.length {
+                        middle.push((r, j));
                     } else {
                         near.push((r, j));
                     }
@@ -631,10 +735,27 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
             }
             let mut out = product(il.as_ref(), centre.as_ref());
             if rule == GtildeRule::Exact {
-                let far = product(w.as_ref(), table.as_ref());
+                let far = product(w.as_ref(), far_table.as_ref());
                 for m in 0..nm {
                     for r in 0..nr {
                         out[(r, m)] += far[(r, m)];
+                    }
+                }
+                // Between one and three lengths: 16 points on the table's
+                // own nodes.
+                for &(r, j) in &middle {
+                    let e = &interface[j];
+                    let p = mesh.elements[rows.start + r].centre;
+                    let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
+                    let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
+                    let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
+                    let h = 0.5 * e.length;
+                    for (q, (&x, &wt)) in gauss.nodes.iter().zip(&gauss.weights).enumerate() {
+                        let s = h * x;
+                        let wq = wt * h * 0.5 * ((s - u) * (s - u) + v * v).ln();
+                        for m in 0..nm {
+                            out[(r, m)] += wq * table[(j * nq + q, m)];
+                        }
                     }
                 }
                 for &(r, j) in &near {

@@ -169,6 +169,47 @@ impl BeamModes {
         }
     }
 
+    /// The value and the first three x-derivatives of mode `k` at `x`
+    /// (m^-order), bit for bit [`BeamModes::derivative`]'s, with the
+    /// transcendental functions evaluated once for all four.
+    pub fn derivatives(&self, k: usize, x: f64) -> [f64; 4] {
+        let a = self.half_length;
+        let xi = x / a;
+        match k {
+            0 => [0.5, 0.0, 0.0, 0.0],
+            1 => [
+                3f64.sqrt() * x / (2.0 * a),
+                3f64.sqrt() / (2.0 * a),
+                0.0,
+                0.0,
+            ],
+            _ => {
+                let mu = self.mu[k];
+                let s = mu / a;
+                let (ux, uu) = (mu * xi, mu);
+                if k % 2 == 0 {
+                    let (ch, sh) = (cosh_ratio(mu, xi), sinh_ratio(mu, xi) * uu.tanh());
+                    let (c, sn) = (ux.cos() / uu.cos(), ux.sin() / uu.cos());
+                    [
+                        0.5 * (ch + c),
+                        0.5 * s * (sh - sn),
+                        0.5 * s * s * (ch - c),
+                        0.5 * s * s * s * (sh + sn),
+                    ]
+                } else {
+                    let (sh, ch) = (sinh_ratio(mu, xi), cosh_ratio(mu, xi) / uu.tanh());
+                    let (sn, c) = (ux.sin() / uu.sin(), ux.cos() / uu.sin());
+                    [
+                        0.5 * (sh + sn),
+                        0.5 * s * (ch + c),
+                        0.5 * s * s * (sh - sn),
+                        0.5 * s * s * s * (ch - c),
+                    ]
+                }
+            }
+        }
+    }
+
     /// Antiderivative F1 of mode `k` (∫ f dx, a fixed constant chosen), m.
     pub fn antiderivative(&self, k: usize, x: f64) -> f64 {
         let a = self.half_length;

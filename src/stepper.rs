@@ -613,7 +613,7 @@ impl<'m> Simulation<'m> {
         }
         self.x.copy_from(&self.x_new);
         m.water
-            .advance(&mut self.water, &self.xd.as_slice()[nl..], &self.work);
+            .advance(&mut self.water, &self.xd.as_slice()[nl..], &mut self.work);
         if let Some(k) = self.xd.iter().position(|v| !v.is_finite()) {
             return Err(self.name_coordinate("velocity", k));
         }
@@ -1204,8 +1204,9 @@ mod tests {
 
     /// The coupled model's one-step map (both beams' modes, the gear, the
     /// water with its algebraic unknowns on the structure; 360 states):
-    /// under generalized-α its spectral radius is 1 to 10⁻⁹ (the neutral
-    /// modes of a parked, undamped-at-rest system), while under Newmark the
+    /// under generalized-α its oscillating modes have modulus ≤ 1 to 10⁻⁹
+    /// and the neutral modes at λ = 1 (a defective eigenvalue: round-off
+    /// ε moves it by √ε) stay within 10⁻⁶, while under Newmark the
     /// modes at the Nyquist frequency (λ ≈ −1, the step-to-step ringing)
     /// have |λ| up to 1.00029 a step on this mesh: the trapezoid's neutral
     /// high modes are nudged outward by the non-symmetric water coupling,
@@ -1225,6 +1226,8 @@ mod tests {
             top.norm(),
             top.arg().abs()
         );
+        // Newmark's growing Nyquist modes, far beyond both tolerances below.
+        assert!(top.norm() > 1.0 + 1e-4 && top.arg().abs() > 3.0, "{top}");
         let nm: Vec<f64> = nm.iter().map(|z| z.norm()).collect();
         let mut best = Vec::new();
         for rho in [0.5, 0.8] {
@@ -1232,13 +1235,26 @@ mod tests {
             c.time.rho_infinity = Some(rho);
             let ev = eigen(&c);
             let r = largest(&ev).norm();
+            // Away from λ = 1 (the parked system's neutral modes, a defective
+            // eigenvalue whose computed position moves by √ε ≈ 1e-8 with
+            // the round-off of the map): the oscillating modes.
+            let oscillating = ev
+                .iter()
+                .filter(|z| z.arg().abs() > 0.1)
+                .map(|z| z.norm())
+                .fold(0.0f64, f64::max);
             let ga: Vec<f64> = ev.iter().map(|z| z.norm()).collect();
             println!(
-                "ρ∞ = {rho}: spectral radius {r:.12}; moduli above 0.99: {} (Newmark {})",
+                "ρ∞ = {rho}: spectral radius {r:.12}, of the oscillating modes {oscillating:.12}; \
+                 moduli above 0.99: {} (Newmark {})",
                 ga.iter().filter(|&&m| m > 0.99).count(),
                 nm.iter().filter(|&&m| m > 0.99).count()
             );
-            assert!(r <= 1.0 + 1e-9, "ρ∞ = {rho}: spectral radius {r}");
+            assert!(
+                oscillating <= 1.0 + 1e-9,
+                "ρ∞ = {rho}: oscillating modes' radius {oscillating}"
+            );
+            assert!(r <= 1.0 + 1e-6, "ρ∞ = {rho}: spectral radius {r}");
             best.push(ga);
         }
         // Fewer eigenvalues near the unit circle: the unresolved modes are

@@ -15,65 +15,37 @@
 //! Everything here is sequential and in a fixed order: same bits whatever
 //! the number of threads.
 
-use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// A complex number (re, im).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Complex {
-    /// Real part.
-    pub re: f64,
-    /// Imaginary part.
-    pub im: f64,
+pub type Complex = rustfft::num_complex::Complex<f64>;
+
+/// A complex FFT of one size (any size; 5-smooth sizes are the fast ones),
+/// by `rustfft`: planned once, run in place with caller-held scratch so
+/// that a step allocates nothing.
+#[derive(Clone)]
+pub struct Fft {
+    n: usize,
+    forward: Arc<dyn rustfft::Fft<f64>>,
+    inverse: Arc<dyn rustfft::Fft<f64>>,
 }
 
-impl Complex {
-    #[inline]
-    fn mul(self, o: Complex) -> Complex {
-        Complex {
-            re: self.re * o.re - self.im * o.im,
-            im: self.re * o.im + self.im * o.re,
-        }
+impl std::fmt::Debug for Fft {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fft").field("n", &self.n).finish()
     }
 }
 
-/// Radix-2 complex FFT of one power-of-two size, tables computed once.
-#[derive(Debug, Clone)]
-pub struct Fft {
-    n: usize,
-    rev: Vec<u32>,
-    /// Per stage of half-length h, contiguous: `twiddle[h + k] = e^{−iπk/h}`,
-    /// k < h.
-    twiddle: Vec<Complex>,
-}
-
 impl Fft {
-    /// The transform of size `n` (a power of two, ≥ 1).
+    /// The transform of size `n` (≥ 1).
     pub fn new(n: usize) -> Fft {
-        assert!(n.is_power_of_two(), "FFT size must be a power of two");
-        let bits = n.trailing_zeros();
-        let rev = (0..n as u32)
-            .map(|i| {
-                if bits == 0 {
-                    0
-                } else {
-                    i.reverse_bits() >> (32 - bits)
-                }
-            })
-            .collect();
-        let mut twiddle = vec![Complex::default(); n.max(2)];
-        let mut h = 1;
-        while h < n {
-            for k in 0..h {
-                // From the finest table for accuracy: e^{−2πi k (n/2h)/n}.
-                let a = -PI * k as f64 / h as f64;
-                twiddle[h + k] = Complex {
-                    re: a.cos(),
-                    im: a.sin(),
-                };
-            }
-            h *= 2;
+        assert!(n >= 1, "FFT size must be at least 1");
+        let mut planner = rustfft::FftPlanner::new();
+        Fft {
+            n,
+            forward: planner.plan_fft_forward(n),
+            inverse: planner.plan_fft_inverse(n),
         }
-        Fft { n, rev, twiddle }
     }
 
     /// Size of the transform.
@@ -86,88 +58,28 @@ impl Fft {
         self.n == 0
     }
 
+    /// Scratch length [`Fft::forward`] and [`Fft::inverse`] need.
+    pub fn scratch_len(&self) -> usize {
+        self.forward
+            .get_inplace_scratch_len()
+            .max(self.inverse.get_inplace_scratch_len())
+    }
+
     /// In place: `X_k = Σ_j x_j e^{−2πijk/n}`.
-    pub fn forward(&self, x: &mut [Complex]) {
-        let n = self.n;
-        debug_assert_eq!(x.len(), n);
-        for i in 0..n {
-            let j = self.rev[i] as usize;
-            if i < j {
-                x.swap(i, j);
-            }
-        }
-        if n >= 2 {
-            // Stage h = 1: twiddle 1.
-            for p in x.chunks_exact_mut(2) {
-                let (u, v) = (p[0], p[1]);
-                p[0] = Complex {
-                    re: u.re + v.re,
-                    im: u.im + v.im,
-                };
-                p[1] = Complex {
-                    re: u.re - v.re,
-                    im: u.im - v.im,
-                };
-            }
-        }
-        if n >= 4 {
-            // Stage h = 2: twiddles 1 and −i.
-            for p in x.chunks_exact_mut(4) {
-                let (u0, u1, v0, w) = (p[0], p[1], p[2], p[3]);
-                let v1 = Complex {
-                    re: w.im,
-                    im: -w.re,
-                };
-                p[0] = Complex {
-                    re: u0.re + v0.re,
-                    im: u0.im + v0.im,
-                };
-                p[2] = Complex {
-                    re: u0.re - v0.re,
-                    im: u0.im - v0.im,
-                };
-                p[1] = Complex {
-                    re: u1.re + v1.re,
-                    im: u1.im + v1.im,
-                };
-                p[3] = Complex {
-                    re: u1.re - v1.re,
-                    im: u1.im - v1.im,
-                };
-            }
-        }
-        let mut h = 4;
-        while h < n {
-            let tw = &self.twiddle[h..2 * h];
-            for block in x.chunks_exact_mut(2 * h) {
-                let (a, b) = block.split_at_mut(h);
-                for ((a, b), w) in a.iter_mut().zip(b.iter_mut()).zip(tw) {
-                    let v = b.mul(*w);
-                    let u = *a;
-                    *a = Complex {
-                        re: u.re + v.re,
-                        im: u.im + v.im,
-                    };
-                    *b = Complex {
-                        re: u.re - v.re,
-                        im: u.im - v.im,
-                    };
-                }
-            }
-            h *= 2;
-        }
+    pub fn forward(&self, x: &mut [Complex], scratch: &mut [Complex]) {
+        debug_assert_eq!(x.len(), self.n);
+        let k = self.forward.get_inplace_scratch_len();
+        self.forward.process_with_scratch(x, &mut scratch[..k]);
     }
 
     /// In place: the inverse transform, `x_j = (1/n) Σ_k X_k e^{2πijk/n}`.
-    pub fn inverse(&self, x: &mut [Complex]) {
-        for v in x.iter_mut() {
-            v.im = -v.im;
-        }
-        self.forward(x);
+    pub fn inverse(&self, x: &mut [Complex], scratch: &mut [Complex]) {
+        debug_assert_eq!(x.len(), self.n);
+        let k = self.inverse.get_inplace_scratch_len();
+        self.inverse.process_with_scratch(x, &mut scratch[..k]);
         let s = 1.0 / self.n as f64;
         for v in x.iter_mut() {
-            v.re *= s;
-            v.im *= -s;
+            *v *= s;
         }
     }
 
@@ -177,22 +89,39 @@ impl Fft {
         for (x, &a) in x.iter_mut().zip(a) {
             x.re = a;
         }
-        self.forward(&mut x);
+        let mut scratch = vec![Complex::default(); self.scratch_len()];
+        self.forward(&mut x, &mut scratch);
         x
     }
 }
 
-/// The FFT size for products of order n: the power of two ≥ 2n.
+/// The FFT size for products of order n: a linear convolution of two
+/// sequences of length n needs at least 2n − 1 points; the smallest
+/// 5-smooth number (2^a 3^b 5^c) from there, where rustfft is fastest.
 pub fn fft_size(n: usize) -> usize {
-    (2 * n).next_power_of_two().max(2)
+    let mut m = (2 * n).saturating_sub(1).max(2);
+    loop {
+        let mut r = m;
+        for p in [2, 3, 5] {
+            while r % p == 0 {
+                r /= p;
+            }
+        }
+        if r == 1 {
+            return m;
+        }
+        m += 1;
+    }
 }
 
-/// Scratch for the products below (three buffers of the FFT size).
+/// Scratch for the products below (three buffers of the FFT size and the
+/// FFT's own).
 #[derive(Debug, Clone)]
 pub struct Scratch {
     a: Vec<Complex>,
     b: Vec<Complex>,
     c: Vec<Complex>,
+    fft: Vec<Complex>,
 }
 
 impl Scratch {
@@ -203,6 +132,7 @@ impl Scratch {
             a: z.clone(),
             b: z.clone(),
             c: z,
+            fft: vec![Complex::default(); Fft::new(m).scratch_len()],
         }
     }
 }
@@ -251,14 +181,14 @@ impl Products {
     /// `out = T b`.
     pub fn toeplitz(&self, b: &[Complex], out: &mut [Complex], s: &mut Scratch) {
         let n = self.n;
-        let x = &mut s.a;
+        let (x, f) = (&mut s.a, &mut s.fft);
         x.fill(Complex::default());
         x[..n].copy_from_slice(b);
-        self.fft.forward(x);
+        self.fft.forward(x, f);
         for (x, k) in x.iter_mut().zip(&self.toeplitz) {
-            *x = x.mul(*k);
+            *x *= *k;
         }
-        self.fft.inverse(x);
+        self.fft.inverse(x, f);
         out.copy_from_slice(&x[..n]);
     }
 
@@ -266,16 +196,16 @@ impl Products {
     /// convolution of h with b reversed.
     pub fn hankel(&self, b: &[Complex], out: &mut [Complex], s: &mut Scratch) {
         let n = self.n;
-        let x = &mut s.a;
+        let (x, f) = (&mut s.a, &mut s.fft);
         x.fill(Complex::default());
         for (j, &v) in b.iter().enumerate() {
             x[n - 1 - j] = v;
         }
-        self.fft.forward(x);
+        self.fft.forward(x, f);
         for (x, k) in x.iter_mut().zip(&self.hankel) {
-            *x = x.mul(*k);
+            *x *= *k;
         }
-        self.fft.inverse(x);
+        self.fft.inverse(x, f);
         out.copy_from_slice(&x[n - 1..2 * n - 1]);
     }
 }
@@ -377,34 +307,29 @@ impl ToeplitzInverse {
     /// `x₀ T⁻¹ b = L(x) J L(x) J b − L(u) J L(u) J b` (J reverses).
     pub fn apply(&self, b: &[Complex], out: &mut [Complex], s: &mut Scratch) {
         let n = self.n;
-        let (a, p, q) = (&mut s.a, &mut s.b, &mut s.c);
+        let (a, p, q, f) = (&mut s.a, &mut s.b, &mut s.c, &mut s.fft);
         a.fill(Complex::default());
         for (j, &v) in b.iter().enumerate() {
             a[n - 1 - j] = v;
         }
-        self.fft.forward(a);
+        self.fft.forward(a, f);
         for k in 0..a.len() {
-            p[k] = a[k].mul(self.xs[k]);
-            q[k] = a[k].mul(self.us[k]);
+            p[k] = a[k] * self.xs[k];
+            q[k] = a[k] * self.us[k];
         }
-        self.fft.inverse(p);
-        self.fft.inverse(q);
+        self.fft.inverse(p, f);
+        self.fft.inverse(q, f);
         // Reverse the first n entries of each, clear the rest.
         p[..n].reverse();
         q[..n].reverse();
         p[n..].fill(Complex::default());
         q[n..].fill(Complex::default());
-        self.fft.forward(p);
-        self.fft.forward(q);
+        self.fft.forward(p, f);
+        self.fft.forward(q, f);
         for k in 0..a.len() {
-            let l = p[k].mul(self.xs[k]);
-            let r = q[k].mul(self.us[k]);
-            a[k] = Complex {
-                re: l.re - r.re,
-                im: l.im - r.im,
-            };
+            a[k] = p[k] * self.xs[k] - q[k] * self.us[k];
         }
-        self.fft.inverse(a);
+        self.fft.inverse(a, f);
         let s = 1.0 / self.x0;
         for (o, v) in out.iter_mut().zip(&a[..n]) {
             *o = Complex {
@@ -549,6 +474,7 @@ pub fn hankel_cross(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     fn dense_toeplitz(t: &[f64]) -> Vec<Vec<f64>> {
         let n = t.len();
@@ -576,29 +502,42 @@ mod tests {
 
     #[test]
     fn fft_matches_the_definition() {
-        let n = 16;
-        let fft = Fft::new(n);
-        let mut p = Probe::new(7);
-        let x: Vec<Complex> = (0..n)
-            .map(|_| Complex {
-                re: p.next_value(),
-                im: p.next_value(),
-            })
-            .collect();
-        let mut y = x.clone();
-        fft.forward(&mut y);
-        for k in 0..n {
-            let (mut re, mut im) = (0.0, 0.0);
-            for (j, v) in x.iter().enumerate() {
-                let a = -2.0 * PI * (j * k) as f64 / n as f64;
-                re += v.re * a.cos() - v.im * a.sin();
-                im += v.re * a.sin() + v.im * a.cos();
+        for n in [16, 15, 7] {
+            let fft = Fft::new(n);
+            let mut f = vec![Complex::default(); fft.scratch_len()];
+            let mut p = Probe::new(7);
+            let x: Vec<Complex> = (0..n)
+                .map(|_| Complex {
+                    re: p.next_value(),
+                    im: p.next_value(),
+                })
+                .collect();
+            let mut y = x.clone();
+            fft.forward(&mut y, &mut f);
+            for k in 0..n {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (j, v) in x.iter().enumerate() {
+                    let a = -2.0 * PI * (j * k) as f64 / n as f64;
+                    re += v.re * a.cos() - v.im * a.sin();
+                    im += v.re * a.sin() + v.im * a.cos();
+                }
+                assert!((y[k].re - re).abs() < 1e-13 && (y[k].im - im).abs() < 1e-13);
             }
-            assert!((y[k].re - re).abs() < 1e-13 && (y[k].im - im).abs() < 1e-13);
+            fft.inverse(&mut y, &mut f);
+            for (a, b) in x.iter().zip(&y) {
+                assert!((a.re - b.re).abs() < 1e-15 && (a.im - b.im).abs() < 1e-15);
+            }
         }
-        fft.inverse(&mut y);
-        for (a, b) in x.iter().zip(&y) {
-            assert!((a.re - b.re).abs() < 1e-15 && (a.im - b.im).abs() < 1e-15);
+    }
+
+    #[test]
+    fn fft_sizes_are_5_smooth_and_long_enough() {
+        assert_eq!(fft_size(1), 2);
+        assert_eq!(fft_size(1000), 2000);
+        assert_eq!(fft_size(1600), 3200);
+        assert_eq!(fft_size(37), 75);
+        for n in 1..300 {
+            assert!(fft_size(n) + 1 >= 2 * n);
         }
     }
 

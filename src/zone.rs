@@ -209,7 +209,7 @@ pub fn forced_heave(
         q_dot_old.copy_from_slice(&q_dot);
         q_dot[0] = 2.0 * w_dot;
         water.history(&state, &q_dot_old, &mut work);
-        water.advance(&mut state, &q_dot, &work);
+        water.advance(&mut state, &q_dot, &mut work);
         if step > sample_from {
             let (cs, sn) = ((omega * t).cos(), (omega * t).sin());
             for (k, &(i, _)) in win.iter().enumerate() {

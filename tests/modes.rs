@@ -455,3 +455,23 @@ fn grounded_landing_beam_frequency_is_the_papers_4_31_hz() {
         assert!((2.7..=3.5).contains(&order), "order {order}");
     }
 }
+
+/// `derivatives` (all four orders at once, for the design basis) is
+/// `derivative` order by order, bit for bit, rigid and elastic modes of
+/// both parities, inside and at the ends of the beam.
+#[test]
+fn all_orders_at_once_equal_each_order_bit_for_bit() {
+    let modes = BeamModes::new(100.0, 5e8, 500.0, 200);
+    for k in 0..200 {
+        for x in [-50.0, -49.9, -13.37, 0.0, 0.1, 27.5, 50.0] {
+            let all = modes.derivatives(k, x);
+            for order in 0..4u8 {
+                assert_eq!(
+                    all[order as usize].to_bits(),
+                    modes.derivative(k, x, order).to_bits(),
+                    "mode {k}, x = {x}, order {order}"
+                );
+            }
+        }
+    }
+}
