@@ -147,27 +147,50 @@ fn release(nf: usize, la: Option<f64>, end: f64, r0: Option<f64>) -> (Vec<f64>, 
     (t, w)
 }
 
-/// A platform released from a heave offset, W(0, t) over 60 s: a 75 m
-/// free surface (N_f = 200) with a 60 m zone agrees with a 600 m one
-/// (N_f = 1600, 8× longer) without a zone to 1 % of the peak, while the
-/// 75 m one without a zone is off by 10 % or more (its reflections come
-/// back from 10 s on). Measured: 0.67 % and 10.9 %.
+/// A platform released from a heave offset, W(0, t) over 60 s: the
+/// structure starts at rest in its unloaded position, i.e. W_s = 10.2 mm
+/// above its equilibrium under the parked aircraft (the modal static
+/// solution), the water at rest, and rings down toward W_s. Measured
+/// against that offset (the release history's peak |W − W_s|), a 75 m free
+/// surface (N_f = 200) with a 60 m zone agrees with a 600 m one (N_f =
+/// 1600, 8× longer) without a zone to 1 %, while the 75 m one without a
+/// zone is off by 10 % or more (its reflections come back from 10 s on).
+/// Measured: 0.89 % and 14.5 % (0.67 % and 10.9 % of the peak of W itself,
+/// which overshoots to 1.34 W_s).
 ///
 /// All three use the same kernel length R0 = 1215 m, the long surface's
 /// span (the default of each would be its own span, D11): R0 sets how a
 /// truncated surface answers a net flux, the slow sinking of the platform,
 /// which no zone can absorb (its waves are hundreds of metres long). With
-/// each surface's own default R0 the short one with the zone is 1.08 % off.
+/// each surface's own default R0 the short one with the zone is 1.08 % off
+/// the peak of W.
 #[test]
 fn heave_release_short_surface_with_zone_matches_a_long_one() {
     let r0 = Some(15.0 + 2.0 * 1600.0 * 0.375);
+    let mut c = common::parked(Config::paper(), 0.0);
+    c.water.wetted_surface = WettedSurface::Closed;
+    c.water.log_kernel_length = r0;
+    let model = landing_fsi::Model::new(&c).expect("model");
+    let xs = model.static_solution(0.0);
+    let (st, nl) = (&model.structure, model.structure.n_landing());
+    let w_s: f64 = (0..st.n_floating())
+        .map(|k| st.floating.value(k, 0.0) * xs[nl + k])
+        .sum();
     let (_, long) = release(1600, None, 60.0, r0);
     let (_, with_zone) = release(200, Some(60.0), 60.0, r0);
     let (_, without) = release(200, None, 60.0, r0);
-    let peak = max_abs(long.iter().copied());
-    let off = |a: &[f64]| max_abs(a.iter().zip(&long).map(|(x, y)| x - y)) / peak;
+    let offset = max_abs(long.iter().map(|w| w - w_s));
+    // The release starts at the offset: its peak is the offset itself.
+    assert!(
+        (offset - w_s.abs()).abs() < 1e-9 * w_s.abs(),
+        "{offset} vs {w_s}"
+    );
+    let off = |a: &[f64]| max_abs(a.iter().zip(&long).map(|(x, y)| x - y)) / offset;
     let (z, n) = (off(&with_zone), off(&without));
-    println!("W(0, t) over 60 s against the 600 m surface: 75 m + zone {z:.4}, 75 m without {n:.4} of the peak {peak:.4e} m");
+    println!(
+        "W(0, t) − W_s over 60 s against the 600 m surface: 75 m + zone {z:.4}, \
+         75 m without {n:.4} of the offset {offset:.4e} m"
+    );
     assert!(z < 0.01, "with the zone: {z}");
     assert!(n >= 0.10, "without: {n}");
 }
