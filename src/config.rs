@@ -242,6 +242,13 @@ pub struct Touchdown {
     /// Pitch rate θ̇ (rad/s); default 0.
     #[serde(default)]
     pub pitch_rate: f64,
+    /// Start settled: both beams at rest in their static equilibrium under
+    /// gravity with the aircraft parked on its gear at X_0 (the modal static
+    /// solution, every unit acting), the water at rest; then the roll-out
+    /// begins. A moving-load start without the shock of a sudden weight.
+    /// Default false (the paper's touchdown).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub settled: bool,
 }
 
 /// Where the wetted interface sits (D1).
@@ -677,6 +684,28 @@ impl Config {
                 t.pitch,
                 "must be at most 0.35 rad (20°) in magnitude: the beams' vertical motions are linear in the attitude".into(),
             );
+        }
+        if t.settled {
+            for (name, v) in [
+                ("vz", t.vz),
+                ("pitch", t.pitch),
+                ("pitch_rate", t.pitch_rate),
+            ] {
+                if v != 0.0 {
+                    p.push(
+                        &format!("touchdown.{name}"),
+                        v,
+                        "must be 0 with touchdown.settled = true (the aircraft starts at rest on its gear)".into(),
+                    );
+                }
+            }
+            if c.gear_contact == GearContact::Unilateral {
+                p.push(
+                    "touchdown.settled",
+                    true,
+                    "needs gear_contact = \"attached\": the settled state has every unit acting, which a unilateral unit may not be".into(),
+                );
+            }
         }
         if t.pitch != 0.0 && c.gear_contact == GearContact::Attached {
             p.push(

@@ -407,6 +407,11 @@ impl<'m> Simulation<'m> {
         let to_pitch = model.config.landing_beam.length / 3f64.sqrt();
         sim.x[1] = td.pitch * to_pitch;
         sim.xd[1] = td.pitch_rate * to_pitch;
+        if td.settled {
+            // At rest in the static equilibrium with the aircraft at X_0: the
+            // residual below, hence ẍ(0), is round-off.
+            sim.x = model.static_solution(model.rollout.position(0.0));
+        }
         sim.initial_accelerations(nl);
         sim.observe_state();
         sim.energy0 = sim.obs.energy.total;

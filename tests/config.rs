@@ -247,6 +247,7 @@ fn schema_properties_are_exactly_the_struct_fields() {
             "lift.fraction",
             "lift.law",
             "time.rho_infinity",
+            "touchdown.settled",
             "water.absorbing_zone",
             "water.absorbing_zone.length",
             "water.absorbing_zone.strength",
@@ -341,6 +342,10 @@ fn schema_required_and_defaults_agree_with_serde() {
             .as_array()
             .is_some_and(|r| r.contains(&json!(key)));
         let mut without = full.clone();
+        // Written only when true: put the default in to take it out.
+        if p == "touchdown.settled" {
+            set(&mut without, p, json!(false));
+        }
         remove(&mut without, p);
         let parsed = Config::from_json(&without.to_string());
         assert_eq!(
@@ -360,8 +365,8 @@ fn schema_required_and_defaults_agree_with_serde() {
         }
     }
     assert_eq!(
-        defaults, 11,
-        "defaults: wetted_surface, gtilde_rule, scheme, α, δ, initial_state, output, landing_points, gear_contact, pitch, pitch_rate"
+        defaults, 12,
+        "defaults: wetted_surface, gtilde_rule, scheme, α, δ, initial_state, output, landing_points, gear_contact, pitch, pitch_rate, settled"
     );
     // time.rho_infinity: optional beside time.scheme = "generalized-alpha",
     // and omitting it is the documented 0.8.

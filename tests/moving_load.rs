@@ -221,3 +221,96 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
         .and_then(|s| s.parse().ok())
         .unwrap_or(default)
 }
+
+/// The issue's own sizing — 200 modes, N_S = 500 at the waterline, N_f =
+/// 400 elements of 0.5 m a side (a quarter of the 1600 of a long-domain
+/// run) with a 100 m zone, the 196.2 N/m aircraft on its soft gear at
+/// 1 m/s from X = −40 m, 40 s, Δt = 10 ms — on the beam that is infinite
+/// for the load (EI = 5e6 N m², above), started settled (`touchdown.settled`:
+/// at rest in the static equilibrium with the aircraft parked at −40 m, so
+/// no weight is applied suddenly): W under the load at t = 40 s is the
+/// steady solution to 0.5 %. Measured +0.147 % (a 150 m zone: +0.057 %;
+/// without the zone −0.133 %; the same case started by the paper's
+/// touchdown, the full weight at once, +3.28 %: its long waves need the
+/// 400 m + 300 m surface of the test above). On the #11 example's EI = 5e8
+/// the same run ends +5.7 % off, the finite beam's own static excess
+/// (docs/validation.md §18).
+#[test]
+fn issue_sizing_started_settled_matches_the_steady_solution() {
+    let mut c = case(200, 500, 400, Some(100.0), 1.0, 40.0);
+    c.floating_beam.bending_stiffness = 5e6;
+    c.touchdown.settled = true;
+    let p = c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity;
+    let b = reference(&c);
+    let (steady, _) = b.steady_deflection(p, 1.0, 0.0).expect("subcritical");
+    let winkler = b.winkler(p, 0.0);
+    let (_, h) = common::run(&c);
+    let last = h.rows.last().expect("rows");
+    assert!((last[0] - 40.0).abs() < 1e-9 && last[1].abs() < 1e-9);
+    let w = last[2] * c.floating_beam.draft;
+    let err = w / steady - 1.0;
+    println!(
+        "W(0, 40 s) {w:.6e}: steady {steady:.6e} ({:+.3} %), Winkler {winkler:.6e}",
+        100.0 * err
+    );
+    assert!(err.abs() < 5e-3, "{err}");
+    assert!((w - steady).abs() < (w - winkler).abs());
+}
+
+/// A settled start is a rest state: parked (V_X0 = 0) it stays where it
+/// starts — the static solution — with every velocity and acceleration
+/// round-off, the water at rest and the gear carrying the weight; and it
+/// is refused with a touchdown motion or unilateral units.
+#[test]
+fn a_settled_start_is_at_rest() {
+    let mut c = case(20, 100, 100, None, 0.0, 1.0);
+    c.touchdown.x = -20.0;
+    c.touchdown.settled = true;
+    let model = Model::new(&c).expect("model");
+    let x0 = model.static_solution(-20.0);
+    let scale = x0.amax();
+    let mut worst = 0.0f64;
+    let mut water = 0.0f64;
+    common::run_with(&c, |f| {
+        let q = f.obs.q.iter().chain(&f.obs.big_q);
+        let moved = q
+            .zip(x0.iter())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let rates = f
+            .obs
+            .q_dot
+            .iter()
+            .chain(&f.obs.big_q_dot)
+            .chain(&f.obs.q_ddot)
+            .chain(&f.obs.big_q_ddot)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        worst = worst.max(moved / scale).max(rates / scale);
+        water = f
+            .water
+            .phi_dot
+            .iter()
+            .chain(&f.water.phi)
+            .fold(water, |m, v| m.max(v.abs()));
+        assert!(f.obs.q[0] < 0.0, "the aircraft has settled on its gear");
+    });
+    println!(
+        "settled and parked: largest drift or rate {worst:.1e} of the static state, water {water:.1e}"
+    );
+    assert!(worst < 1e-9, "{worst}");
+    assert!(water < 1e-9 * scale, "{water}");
+    for (field, edit) in [
+        (
+            "touchdown.vz",
+            &(|c: &mut Config| c.touchdown.vz = -0.5) as &dyn Fn(&mut Config),
+        ),
+        ("touchdown.settled", &|c: &mut Config| {
+            c.gear_contact = GearContact::Unilateral
+        }),
+    ] {
+        let mut bad = c.clone();
+        edit(&mut bad);
+        let e = Model::new(&bad).err().expect("refused").to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
+}
