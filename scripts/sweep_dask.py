@@ -35,6 +35,7 @@ import contextlib
 import glob
 import json
 import logging
+import multiprocessing
 import os
 import pathlib
 import shutil
@@ -191,7 +192,8 @@ def sweep_plan(exe: str, sweep: pathlib.Path, out: pathlib.Path) -> dict:
 #: Dask's housekeeping, slowed down for tasks that each wait minutes on a
 #: subprocess: the statistical profiler (it samples every thread every
 #: 10 ms), the event-loop tick (20 ms), the system and memory monitors and
-#: work stealing (the scheduler queues the tasks; there is nothing to steal).
+#: work stealing (the client hands out no more cases than there are task
+#: threads: there is nothing to steal).
 #: An idle 2-worker LocalCluster uses about 0.1 CPU-second per second with
 #: Dask's defaults, a quarter of that with these (scripts/bench_sweep_dask.py).
 QUIET = {
@@ -203,12 +205,20 @@ QUIET = {
 }
 
 
+#: A LocalCluster's worker processes forked from one server process that
+#: has imported Dask once, rather than each started afresh and importing it
+#: again (Dask's default, spawn): about a second less to start and close a
+#: 2-worker cluster on a 2-core machine (scripts/bench_sweep_dask.py times both).
+LOCAL = {"distributed.worker.multiprocessing-method": "forkserver"} \
+    if "forkserver" in multiprocessing.get_all_start_methods() else {}
+
+
 @contextlib.contextmanager
 def connect(args):
     """A Client on the given scheduler, or on a LocalCluster of --workers processes."""
     import dask
 
-    with dask.config.set(QUIET):
+    with dask.config.set({**QUIET, **({} if args.scheduler else LOCAL)}):
         with _connect(args) as client:
             yield client
 
@@ -286,9 +296,21 @@ def run(args) -> int:
     return EXIT_INTERRUPTED if interrupted else code
 
 
+#: How often the client looks for workers that joined while cases wait.
+POLL_SECONDS = 1.0
+
+
 def schedule(client, args, run_args, todo, out, records) -> bool:
-    """Run `todo` on the cluster; fill `records`; whether it was interrupted."""
-    from distributed import as_completed
+    """Run `todo` on the cluster; fill `records`; whether it was interrupted.
+
+    The cases are handed to the scheduler no faster than the cluster's task
+    threads take them (one per thread; workers may join or leave): a worker
+    holds no case beyond the ones it runs. So a case waiting its turn is not
+    charged with the loss of a worker it never ran on (Dask counts every
+    case a dead worker held against its `allowed_failures`), and the last
+    cases go to whichever workers are free first rather than to the queue
+    of a busy one (the scheduler assigns up front what it does not queue)."""
+    from distributed import wait
 
     # A path (not a name looked up on PATH) is made absolute: workers need not share our cwd.
     worker_binary = str(pathlib.Path(args.binary).resolve()) if args.binary and os.sep in args.binary \
@@ -296,24 +318,41 @@ def schedule(client, args, run_args, todo, out, records) -> bool:
     info = client.scheduler_info()
     say(f"scheduler {info.get('address', '?')}, {len(info.get('workers', {}))} workers")
     say(f"dashboard {client.dashboard_link}")
-    futures = {
-        client.submit(
-            run_case, worker_binary, run_args, case, str(out), args.threads,
-            key=f"landing-fsi-case-{uuid.uuid4().hex[:8]}-{case['case']}",
-            retries=args.retries, pure=False,
-        ): case["case"]
-        for case in todo
-    }
-    bar = ProgressBar(len(futures))
+    if not info.get("workers"):
+        say("no workers yet: the cases wait for workers to join the scheduler")
+    waiting = list(reversed(todo))  # pop() takes the cases in the sweep's order
+    running: dict = {}  # future → case name
+
+    def top_up():
+        threads = sum(client.nthreads().values())
+        while waiting and len(running) < max(threads, 1):
+            case = waiting.pop()
+            future = client.submit(
+                run_case, worker_binary, run_args, case, str(out), args.threads,
+                key=f"landing-fsi-case-{uuid.uuid4().hex[:8]}-{case['case']}",
+                retries=args.retries, pure=False,
+            )
+            running[future] = case["case"]
+
+    bar = ProgressBar(len(todo))
     try:
-        for future in as_completed(futures):
-            name = futures[future]
-            records[name] = record = record_of(future)
-            bar.done(name, record.pop("shown", None) or record["status"] + (f": {record['error']}" if record.get("error") else ""))
+        while waiting or running:
+            if waiting:
+                top_up()
+            try:
+                done, _ = wait(list(running), timeout=POLL_SECONDS if waiting else None,
+                               return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                continue  # no case ended: look for new workers
+            for future in done:
+                name = running.pop(future)
+                records[name] = record = record_of(future)
+                bar.done(name, record.pop("shown", None)
+                         or record["status"] + (f": {record['error']}" if record.get("error") else ""))
     except KeyboardInterrupt:
-        client.cancel(list(futures))
-        for future, name in futures.items():
-            if future.status == "finished" and name not in records:
+        client.cancel(list(running))
+        for future, name in running.items():
+            if future.status == "finished":
                 records[name] = record_of(future)
                 records[name].pop("shown", None)
         bar.close()

@@ -158,19 +158,13 @@ def test_a_rerun_skips_every_completed_case(six):
     assert six["second"]["dask"] == six["second"]["rust"], "the same files as landing-fsi sweep's re-run"
 
 
-def test_a_worker_killed_in_the_middle_of_a_case(binary, tmp_path):
-    """SIGKILL to the worker process running a case: the case is run again on
-    a worker, every case ends completed, no temporary file is left, and every
-    archive is the one `landing-fsi sweep` writes."""
-    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(3)]
-    # 200 steps on a 600-element free surface: about half a second each on
-    # an idle machine (long enough to be caught running), little to read
-    # back for the index.
-    sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
-    out = tmp_path / "dask"
+def start_and_kill_a_worker(binary, sweep, out, *options):
+    """sweep-dask on a LocalCluster of 2 workers; SIGKILL to the worker
+    process of the first case caught running. The sweep's (returncode,
+    stdout, stderr) and the archive name of the case that was running."""
     env = dict(os.environ, LANDING_PYTHON=sys.executable)
     proc = subprocess.Popen([str(SWEEP_DASK), sweep, "-o", out, "--workers", "2", "--binary", binary,
-                             "--dashboard", "127.0.0.1:0", "--threads", "1"],
+                             "--dashboard", "127.0.0.1:0", "--threads", "1", *map(str, options)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     killed = None
     deadline = time.monotonic() + 90
@@ -191,12 +185,46 @@ def test_a_worker_killed_in_the_middle_of_a_case(binary, tmp_path):
     assert killed is not None, f"no case was caught running\n{stderr}"
     part, run = killed
     run.wait(timeout=10)  # the run died with its worker
-    assert proc.returncode == 0, stderr
+    archive = pathlib.Path(part).name[1:].split(".mcap.")[0] + ".mcap"
+    return proc.returncode, stdout, stderr, archive
+
+
+def test_a_worker_killed_in_the_middle_of_a_case(binary, tmp_path):
+    """SIGKILL to the worker process running a case: the case is run again on
+    a worker, every case ends completed, no temporary file is left, and every
+    archive is the one `landing-fsi sweep` writes."""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(3)]
+    # 200 steps on a 600-element free surface: about half a second each on
+    # an idle machine (long enough to be caught running), little to read
+    # back for the index.
+    sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
+    out = tmp_path / "dask"
+    code, _, stderr, _ = start_and_kill_a_worker(binary, sweep, out)
+    assert code == 0, stderr
     assert sorted(p.name for p in out.iterdir()) == sorted([f"c{k}.mcap" for k in range(3)] + ["index.json", "index.csv"])
     assert all(e["status"] == "completed" for e in index(out).values())
     reference = tmp_path / "rust"
     subprocess.run([binary, "sweep", sweep, "-o", reference, "-j", "2"], check=True, capture_output=True)
     assert snapshot(out) == snapshot(reference)
+
+
+def test_retries_counts_the_attempts_of_the_case_that_was_running(binary, tmp_path):
+    """--retries 0: the case running on the killed worker fails, named as lost
+    with its worker, and only it: a worker holds no case beyond the one it
+    runs (4 cases on 2 workers), so no case waiting its turn is charged with
+    the loss."""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(4)]
+    sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
+    out = tmp_path / "dask"
+    code, _, stderr, archive = start_and_kill_a_worker(binary, sweep, out, "--retries", 0)
+    assert code == 1, stderr
+    ix = index(out)
+    lost = archive.removesuffix(".mcap")
+    assert ix[lost]["status"] == "failed"
+    assert ix[lost]["error"].startswith("lost with its worker on 1 attempts"), ix[lost]["error"]
+    assert [n for n, e in ix.items() if e["status"] != "completed"] == [lost], stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [f"c{k}.mcap" for k in range(4) if f"c{k}" != lost] + ["index.json", "index.csv"])
 
 
 def test_an_unreachable_scheduler_is_a_one_line_error(binary, tmp_path):
@@ -208,3 +236,4 @@ def test_an_unreachable_scheduler_is_a_one_line_error(binary, tmp_path):
     assert len(lines) == 1 and lines[0].startswith(f"sweep-dask: error: cannot reach the Dask scheduler at {address}"), r.stderr
     assert "Traceback" not in r.stderr
     assert not (tmp_path / "out").exists()
+
