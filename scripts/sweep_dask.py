@@ -290,6 +290,12 @@ def run(args) -> int:
                 interrupted = schedule(client, args, plan["run_args"], todo, out, records)
         finally:
             remove_parts(out, plan["cases"])  # the cluster is closed: nothing writes them now
+        if interrupted:
+            # A case may have ended between the stop and the cluster's close
+            # without the client hearing of it: its archive tells.
+            for case in sweep_plan(exe, sweep, out)["cases"]:
+                if case["case"] not in records and case["complete"]:
+                    records[case["case"]] = {"status": "completed"}
     else:
         say(summary)
     code = write_index(exe, sweep, out, records)

@@ -237,3 +237,33 @@ def test_an_unreachable_scheduler_is_a_one_line_error(binary, tmp_path):
     assert "Traceback" not in r.stderr
     assert not (tmp_path / "out").exists()
 
+
+def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_path):
+    """SIGINT to the whole process group (Ctrl-C in a terminal) once a case
+    has ended: exit 130, no run left behind, no temporary file, and the
+    index names as completed exactly the cases whose archives are in DIR
+    (also one that ended while the sweep was being stopped), the others as
+    not run."""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(8)]
+    sweep = write_sweep(tmp_path / "int.json", base_config(end=1.0, free_surface=600), cases)
+    out = tmp_path / "dask"
+    env = dict(os.environ, LANDING_PYTHON=sys.executable)
+    proc = subprocess.Popen([str(SWEEP_DASK), sweep, "-o", out, "--workers", "2", "--binary", binary,
+                             "--dashboard", "127.0.0.1:0", "--threads", "1"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            start_new_session=True)
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline and proc.poll() is None and not list(out.glob("*.mcap")):
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr, stderr
+    archives = {p.name.removesuffix(".mcap") for p in out.glob("*.mcap")}
+    assert archives and not list(out.glob(".*")), sorted(p.name for p in out.iterdir())
+    ix = index(out)
+    assert {n for n, e in ix.items() if e["status"] == "completed"} == archives
+    assert all(e["error"] == "not run (the sweep was stopped)" for n, e in ix.items() if n not in archives)
+    assert len(archives) < len(cases), "stopped before the end"
+    left = [p for p in psutil.process_iter(["cmdline"]) if any(str(out) in a for a in p.info["cmdline"] or [])]
+    assert not left, left
