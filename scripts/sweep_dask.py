@@ -174,7 +174,10 @@ def client_binary(binary: str | None) -> str:
     name = binary or "landing-fsi"
     exe = shutil.which(name)
     if exe is None:
-        raise InputError(f"{name}: not found (give --binary PATH or put landing-fsi on PATH)")
+        built = pathlib.Path(__file__).resolve().parent.parent / "target" / "release" / "landing-fsi"
+        hint = f", e.g. --binary {built}" if binary is None and built.is_file() else ""
+        raise InputError(f"{name}: not found or not executable (give --binary PATH{hint}, "
+                         "or put landing-fsi on PATH: cargo install --path .)")
     return exe
 
 
@@ -186,7 +189,12 @@ def sweep_plan(exe: str, sweep: pathlib.Path, out: pathlib.Path) -> dict:
     proc = landing_fsi(exe, "sweep", sweep, "-o", out, "--plan")
     if proc.returncode != 0:
         raise InputError(proc.stderr.strip().removeprefix("error: ") or f"landing-fsi sweep --plan: exit {proc.returncode}")
-    return json.loads(proc.stdout)
+    try:
+        plan = json.loads(proc.stdout)
+        plan["run_args"], plan["cases"]  # noqa: B018 - what a plan holds
+    except (ValueError, TypeError, KeyError):
+        raise InputError(f"{exe}: not a landing-fsi binary (`sweep --plan` gave no plan)") from None
+    return plan
 
 
 #: Dask's housekeeping, slowed down for tasks that each wait minutes on a
@@ -216,7 +224,12 @@ LOCAL = {"distributed.worker.multiprocessing-method": "forkserver"} \
 @contextlib.contextmanager
 def connect(args):
     """A Client on the given scheduler, or on a LocalCluster of --workers processes."""
-    import dask
+    try:
+        import dask
+        import distributed  # noqa: F401
+    except ImportError as e:
+        raise InputError(f"{e.name or 'dask'} is not installed for {sys.executable}: "
+                         "pip install -r scripts/requirements.txt (scripts/test does it in .venv)") from None
 
     with dask.config.set({**QUIET, **({} if args.scheduler else LOCAL)}):
         with _connect(args) as client:

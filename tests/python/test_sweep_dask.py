@@ -267,3 +267,40 @@ def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_pa
     assert len(archives) < len(cases), "stopped before the end"
     left = [p for p in psutil.process_iter(["cmdline"]) if any(str(out) in a for a in p.info["cmdline"] or [])]
     assert not left, left
+
+
+def one_line_error(r, start):
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"sweep-dask: error: {start}"), r.stderr
+
+
+def test_a_missing_or_wrong_binary_is_a_one_line_error(tmp_path):
+    sweep = write_sweep(tmp_path / "one.json", base_config(), [{"name": "base"}])
+    missing = tmp_path / "bin" / "landing-fsi"
+    one_line_error(sweep_dask(sweep, "-o", tmp_path / "out", "--binary", missing),
+                   f"{missing}: not found or not executable (give --binary PATH")
+    # Not landing-fsi (or one without `sweep --plan`): its output is no plan.
+    one_line_error(sweep_dask(sweep, "-o", tmp_path / "out", "--binary", "/bin/true"),
+                   "/bin/true: not a landing-fsi binary")
+    # Without --binary and none on PATH: the error names the one built here.
+    r = subprocess.run([sys.executable, ROOT / "scripts" / "sweep_dask.py", sweep, "-o", tmp_path / "out"],
+                       capture_output=True, text=True, timeout=60, env=dict(os.environ, PATH=str(tmp_path)))
+    one_line_error(r, "landing-fsi: not found or not executable (give --binary PATH")
+    if (ROOT / "target" / "release" / "landing-fsi").is_file():
+        assert f"--binary {ROOT / 'target' / 'release' / 'landing-fsi'}" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_python_without_dask_is_a_one_line_error(binary, tmp_path):
+    """The script run by a Python that cannot import dask (as if it were not
+    installed there): one line that says how to install it, exit 2."""
+    sweep = write_sweep(tmp_path / "one.json", base_config(), [{"name": "base"}])
+    code = ("import runpy, sys\n"
+            "sys.modules['dask'] = None  # import dask fails as when it is not installed\n"
+            f"sys.argv = ['sweep-dask', {str(sweep)!r}, '-o', {str(tmp_path / 'out')!r}, '--binary', {str(binary)!r}]\n"
+            f"runpy.run_path({str(ROOT / 'scripts' / 'sweep_dask.py')!r}, run_name='__main__')\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    one_line_error(r, "dask is not installed for ")
+    assert "pip install -r scripts/requirements.txt" in r.stderr
+    assert not (tmp_path / "out").exists()
