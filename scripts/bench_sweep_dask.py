@@ -10,10 +10,12 @@ surface not archived. Both commands run it from scratch into their own
 folder, `landing-fsi sweep` first; each is timed as a whole (Python start,
 cluster start and close included for Dask). The archives and the index must
 come out identical. CPU time (user + system of every process waited for)
-is printed beside the wall time: on a machine shared with other work the
-wall times move with its load, the CPU times much less. Also timed: a LocalCluster of --workers processes
-started and closed with nothing to do (Dask's fixed cost). Target: Dask's
-wall time within 10 % of `landing-fsi sweep`'s.
+(of every process started, on Linux) is printed beside the wall time: on a machine shared with other work the
+wall times move with its load, the CPU times much less. Also timed: a
+LocalCluster of --workers processes started and closed with nothing to do
+(Dask's fixed cost, which the overhead is then given without), and the CPU
+it uses while idle, as sweep-dask sets it up and with Dask's defaults.
+Target: Dask's wall time within 10 % of `landing-fsi sweep`'s.
 """
 
 from __future__ import annotations
@@ -34,39 +36,82 @@ ROOT = HERE.parent
 TARGET = 0.10  # the issue's overhead bound
 
 
+def adopt_orphans():
+    """On Linux, become the subreaper of everything this process starts: a
+    LocalCluster's workers are children of its fork server, which outlives
+    the client by a moment, and only processes waited for up the chain
+    count in RUSAGE_CHILDREN. Whether it worked."""
+    try:
+        import ctypes
+
+        return ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0) == 0  # PR_SET_CHILD_SUBREAPER
+    except (OSError, AttributeError):
+        return False
+
+
+def reap():
+    """Wait for every adopted orphan (the fork server ends when its client has)."""
+    while True:
+        try:
+            os.waitpid(-1, 0)
+        except ChildProcessError:
+            return
+
+
 def timed(command: list[str], env=None) -> tuple[float, float]:
-    """Wall time and CPU time (user + system, of every process it waited
-    for: the runs, Dask's workers) of a command."""
+    """Wall time and CPU time (user + system, of every process it started:
+    the runs, Dask's workers) of a command."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     proc = subprocess.run([str(c) for c in command], capture_output=True, text=True, env=env)
     elapsed = time.perf_counter() - start
+    reap()
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
         sys.exit(f"bench_sweep_dask: {command[0]} exited {proc.returncode}:\n{proc.stderr[-2000:]}")
     return elapsed, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def cluster_cost(workers: int) -> float:
-    """A LocalCluster as sweep-dask makes it, started and closed (in a child
-    Python, as multiprocessing needs an importable main)."""
+def cluster_cost(workers: int, defaults: bool, idle: float) -> dict:
+    """A LocalCluster as sweep-dask makes it (its own code, `connect`), or
+    with Dask's defaults instead of sweep-dask's settings (QUIET, LOCAL):
+    seconds to start it and to close it, the CPU-seconds its processes
+    (client, scheduler, workers) use to start and close it, and per second
+    while idle for `idle` s. In a child Python, as multiprocessing needs an
+    importable main."""
     code = (
-        "import logging, time\n"
-        "from distributed import Client, LocalCluster\n"
+        "import argparse, json, sys, time\n"
+        f"sys.path.insert(0, {str(HERE)!r})\n"
+        "import psutil, sweep_dask\n"
+        "def cpu():\n"
+        "    me = psutil.Process()\n"
+        "    return sum(sum(p.cpu_times()[:2]) for p in [me, *me.children(recursive=True)])\n"
         "if __name__ == '__main__':\n"
+        f"    if {defaults}:\n"
+        "        sweep_dask.QUIET, sweep_dask.LOCAL = {}, {}\n"
+        f"    args = argparse.Namespace(scheduler=None, workers={workers}, dashboard='127.0.0.1:0', retries=2)\n"
         "    t = time.perf_counter()\n"
-        f"    with LocalCluster(n_workers={workers}, threads_per_worker=1, host='127.0.0.1',\n"
-        "                      dashboard_address='127.0.0.1:0', silence_logs=logging.CRITICAL) as c, Client(c):\n"
-        "        pass\n"
-        "    print(time.perf_counter() - t)\n"
+        "    with sweep_dask.connect(args) as client:\n"
+        "        start = time.perf_counter() - t\n"
+        "        c, t = cpu(), time.perf_counter()\n"
+        f"        time.sleep({idle})\n"
+        "        idle = (cpu() - c) / (time.perf_counter() - t)\n"
+        "        t = time.perf_counter()\n"
+        "    print(json.dumps({'start': start, 'close': time.perf_counter() - t, 'idle': idle}))\n"
     )
     with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
         f.write(code)
     try:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         out = subprocess.run([sys.executable, f.name], capture_output=True, text=True, check=True)
+        reap()
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
     finally:
         os.unlink(f.name)
-    return float(out.stdout.strip().splitlines()[-1])
+    cost = json.loads(out.stdout.strip().splitlines()[-1])
+    # Every process's CPU over the child's life (Python's start included) but the idle spell's.
+    cost["cpu"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime) - cost["idle"] * idle
+    return cost
 
 
 def main() -> int:
@@ -74,7 +119,11 @@ def main() -> int:
     p.add_argument("--cases", type=int, default=12)
     p.add_argument("--workers", type=int, default=2, help="Dask workers and landing-fsi sweep -j")
     p.add_argument("--end", type=float, default=5.0, help="each case's end time (s)")
+    p.add_argument("--idle", type=float, default=5.0,
+                   help="seconds an idle LocalCluster is watched for its CPU use (default 5)")
     args = p.parse_args()
+    if not adopt_orphans():
+        print("(not Linux: the CPU times may miss a LocalCluster's worker processes)")
     binary = pathlib.Path(os.environ.get("LANDING_FSI_BIN", ROOT / "target" / "release" / "landing-fsi"))
     if not binary.exists():
         sys.exit(f"bench_sweep_dask: {binary} not found: run `cargo build --release --bin landing-fsi`")
@@ -97,15 +146,22 @@ def main() -> int:
         names = sorted(p.name for p in (tmp / "rust").iterdir())
         same = names == sorted(p.name for p in (tmp / "dask").iterdir()) and all(
             filecmp.cmp(tmp / "rust" / n, tmp / "dask" / n, shallow=False) for n in names)
-        fixed = cluster_cost(args.workers)
+        ours = cluster_cost(args.workers, defaults=False, idle=args.idle)
+        dasks = cluster_cost(args.workers, defaults=True, idle=args.idle)
     (rust, rust_cpu), (dask, dask_cpu) = rust, dask
     ratio = dask / rust
+    fixed = ours["start"] + ours["close"]
     print(f"                             wall s     CPU s")
     print(f"landing-fsi sweep -j {args.workers}      {rust:8.2f}  {rust_cpu:8.2f}")
     print(f"sweep-dask --workers {args.workers}      {dask:8.2f}  {dask_cpu:8.2f}")
     print(f"ratio dask / landing-fsi    {ratio:8.3f}  {dask_cpu / rust_cpu:8.3f}  "
           f"(wall overhead {100 * (ratio - 1):+.1f} %, target ≤ {100 * TARGET:.0f} %)")
-    print(f"LocalCluster start + close  {fixed:8.2f} s  (Dask's fixed cost, inside the sweep-dask time)")
+    print(f"of which the LocalCluster's start + close {fixed:.2f} s (Dask's fixed cost): the rest "
+          f"{dask - rust - fixed:+.2f} s ({100 * (dask - rust - fixed) / rust:+.1f} %); the fixed cost is "
+          f"≤ {100 * TARGET:.0f} % of sweeps from {fixed / TARGET:.0f} s")
+    print(f"LocalCluster of {args.workers} workers              start s  close s  their CPU-s  idle CPU-s/s")
+    for name, c in (("sweep-dask's (forkserver, quiet)", ours), ("Dask's defaults (spawn)", dasks)):
+        print(f"  {name:32} {c['start']:7.2f}  {c['close']:7.2f}  {c['cpu']:11.2f}  {c['idle']:12.3f}")
     print(f"archives and index identical: {'yes' if same else 'NO'}; "
           f"load average after: {os.getloadavg()[0]:.1f}")
     return 0 if same else 1
