@@ -316,7 +316,8 @@ def run(args) -> int:
     return EXIT_INTERRUPTED if interrupted else code
 
 
-#: How often the client looks for workers that joined while cases wait.
+#: How often the client looks for workers that joined while cases wait and
+#: redraws the progress bar's time.
 POLL_SECONDS = 1.0
 
 
@@ -360,10 +361,10 @@ def schedule(client, args, run_args, todo, out, records) -> bool:
             if waiting:
                 top_up()
             try:
-                done, _ = wait(list(running), timeout=POLL_SECONDS if waiting else None,
-                               return_when="FIRST_COMPLETED")
+                done, _ = wait(list(running), timeout=POLL_SECONDS, return_when="FIRST_COMPLETED")
             except TimeoutError:
-                continue  # no case ended: look for new workers
+                bar.draw()  # the time goes on on a terminal
+                continue  # no case ended: look for workers that joined
             for future in done:
                 name = running.pop(future)
                 records[name] = record = record_of(future)
