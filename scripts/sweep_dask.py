@@ -336,6 +336,15 @@ def schedule(client, args, run_args, todo, out, records) -> bool:
     # A path (not a name looked up on PATH) is made absolute: workers need not share our cwd.
     worker_binary = str(pathlib.Path(args.binary).resolve()) if args.binary and os.sep in args.binary \
         else args.binary or "landing-fsi"
+    if __name__ != "__main__":
+        # Imported (scripts/sweep_dask_slurm.py, a user's script): the task
+        # refers to this module by name, so the scheduler and every worker,
+        # also those that join later, get it (a script's __main__ is sent by
+        # value instead). Under a fixed name: a re-run replaces it.
+        from distributed.diagnostics.plugin import SchedulerUploadFile, UploadFile
+
+        for plugin in (SchedulerUploadFile(__file__), UploadFile(__file__)):
+            client.register_plugin(plugin, name="landing-fsi-sweep-dask")
     info = client.scheduler_info()
     say(f"scheduler {info.get('address', '?')}, {len(info.get('workers', {}))} workers")
     say(f"dashboard {client.dashboard_link}")
@@ -457,12 +466,6 @@ def say(msg: str):
 
 def main(argv=None) -> int:
     args = parse_args(argv)
-    if __name__ != "__main__":
-        # Imported (bench, own scripts): ship this module's task to workers
-        # that do not have it, as a script's __main__ is shipped.
-        import cloudpickle
-
-        cloudpickle.register_pickle_by_value(sys.modules[__name__])
     try:
         return run(args)
     except Failure as e:

@@ -81,7 +81,7 @@ def existing_scheduler(tmp_path_factory):
     address = f"tcp://127.0.0.1:{port}"
     common = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp)
     scheduler = subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port),
-                                  "--no-dashboard", "--no-show"], **common)
+                                  "--dashboard-address", "127.0.0.1:0"], **common)
     worker = subprocess.Popen([str(DASK), "worker", address, "--host", "127.0.0.1", "--nworkers", "1",
                                "--nthreads", "1", "--no-dashboard", "--no-nanny"], **common)
     yield address
@@ -304,3 +304,22 @@ def test_a_python_without_dask_is_a_one_line_error(binary, tmp_path):
     one_line_error(r, "dask is not installed for ")
     assert "pip install -r scripts/requirements.txt" in r.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_imported_as_a_module_on_workers_that_lack_it(binary, tmp_path, existing_scheduler):
+    """sweep_dask imported by another script (as scripts/sweep_dask_slurm.py
+    does) on a scheduler whose worker runs elsewhere, without scripts/ on
+    its path: the worker gets the module and runs the cases. (Last in this
+    file: were the worker to die of it, the scheduler fixture would have no
+    worker left.)"""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(2)]
+    sweep = write_sweep(tmp_path / "two.json", base_config(), cases)
+    out = tmp_path / "out"
+    code = ("import sys\n"
+            f"sys.path.insert(0, {str(ROOT / 'scripts')!r})\n"
+            "import sweep_dask\n"
+            f"sys.exit(sweep_dask.main([{str(sweep)!r}, '-o', {str(out)!r}, '--scheduler', {existing_scheduler!r}, "
+            f"'--binary', {str(binary)!r}]))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert all(e["status"] == "completed" for e in index(out).values())
