@@ -202,7 +202,7 @@ def sweep_plan(exe: str, sweep: pathlib.Path, out: pathlib.Path) -> dict:
 #: 10 ms), the event-loop tick (20 ms), the system and memory monitors and
 #: work stealing (the client hands out no more cases than there are task
 #: threads: there is nothing to steal).
-#: An idle 2-worker LocalCluster uses 0.09–0.12 CPU-second per second with
+#: An idle 2-worker LocalCluster uses 0.09–0.13 CPU-second per second with
 #: Dask's defaults, 0.014–0.024 with these and LOCAL (scripts/bench_sweep_dask.py).
 QUIET = {
     "distributed.worker.profile.enabled": False,
@@ -215,9 +215,10 @@ QUIET = {
 
 #: A LocalCluster's worker processes forked from one server process that
 #: has imported Dask once, rather than each started afresh and importing it
-#: again (Dask's default, spawn). With QUIET, a 2-worker cluster on a 2-core
-#: machine started in 2.1–2.9 s against 3.0–3.8 s, closed in 0.05 s against
-#: 0.7 s, 1.9–2.1 CPU-s against 2.4–2.7 (scripts/bench_sweep_dask.py times both).
+#: again (Dask's default, spawn). With QUIET, a 2-worker cluster on a shared
+#: 2-core machine closed in 0.03–0.07 s against 0.4–0.9 s and took 1.8–2.1
+#: CPU-s to start and close against 2.4–2.7; its start took about as long
+#: (2.0–3.7 s against 1.6–3.8 s, with the machine's load) (scripts/bench_sweep_dask.py).
 LOCAL = {"distributed.worker.multiprocessing-method": "forkserver"} \
     if "forkserver" in multiprocessing.get_all_start_methods() else {}
 
