@@ -35,6 +35,7 @@ import contextlib
 import glob
 import json
 import logging
+import multiprocessing
 import os
 import pathlib
 import shutil
@@ -173,7 +174,10 @@ def client_binary(binary: str | None) -> str:
     name = binary or "landing-fsi"
     exe = shutil.which(name)
     if exe is None:
-        raise InputError(f"{name}: not found (give --binary PATH or put landing-fsi on PATH)")
+        built = pathlib.Path(__file__).resolve().parent.parent / "target" / "release" / "landing-fsi"
+        hint = f", e.g. --binary {built}" if binary is None and built.is_file() else ""
+        raise InputError(f"{name}: not found or not executable (give --binary PATH{hint}, "
+                         "or put landing-fsi on PATH: cargo install --path .)")
     return exe
 
 
@@ -185,15 +189,21 @@ def sweep_plan(exe: str, sweep: pathlib.Path, out: pathlib.Path) -> dict:
     proc = landing_fsi(exe, "sweep", sweep, "-o", out, "--plan")
     if proc.returncode != 0:
         raise InputError(proc.stderr.strip().removeprefix("error: ") or f"landing-fsi sweep --plan: exit {proc.returncode}")
-    return json.loads(proc.stdout)
+    try:
+        plan = json.loads(proc.stdout)
+        plan["run_args"], plan["cases"]  # noqa: B018 - what a plan holds
+    except (ValueError, TypeError, KeyError):
+        raise InputError(f"{exe}: not a landing-fsi binary (`sweep --plan` gave no plan)") from None
+    return plan
 
 
 #: Dask's housekeeping, slowed down for tasks that each wait minutes on a
 #: subprocess: the statistical profiler (it samples every thread every
 #: 10 ms), the event-loop tick (20 ms), the system and memory monitors and
-#: work stealing (the scheduler queues the tasks; there is nothing to steal).
-#: An idle 2-worker LocalCluster uses about 0.1 CPU-second per second with
-#: Dask's defaults, a quarter of that with these (scripts/bench_sweep_dask.py).
+#: work stealing (the client hands out no more cases than there are task
+#: threads: there is nothing to steal).
+#: An idle 2-worker LocalCluster uses 0.09–0.13 CPU-second per second with
+#: Dask's defaults, 0.014–0.024 with these and LOCAL (scripts/bench_sweep_dask.py).
 QUIET = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
@@ -203,12 +213,27 @@ QUIET = {
 }
 
 
+#: A LocalCluster's worker processes forked from one server process that
+#: has imported Dask once, rather than each started afresh and importing it
+#: again (Dask's default, spawn). With QUIET, a 2-worker cluster on a shared
+#: 2-core machine closed in 0.03–0.07 s against 0.4–0.9 s and took 1.8–2.1
+#: CPU-s to start and close against 2.4–2.7; its start took about as long
+#: (2.0–3.7 s against 1.6–3.8 s, with the machine's load) (scripts/bench_sweep_dask.py).
+LOCAL = {"distributed.worker.multiprocessing-method": "forkserver"} \
+    if "forkserver" in multiprocessing.get_all_start_methods() else {}
+
+
 @contextlib.contextmanager
 def connect(args):
     """A Client on the given scheduler, or on a LocalCluster of --workers processes."""
-    import dask
+    try:
+        import dask
+        import distributed  # noqa: F401
+    except ImportError as e:
+        raise InputError(f"{e.name or 'dask'} is not installed for {sys.executable}: "
+                         "pip install -r scripts/requirements.txt (scripts/test does it in .venv)") from None
 
-    with dask.config.set(QUIET):
+    with dask.config.set({**QUIET, **({} if args.scheduler else LOCAL)}):
         with _connect(args) as client:
             yield client
 
@@ -280,40 +305,85 @@ def run(args) -> int:
                 interrupted = schedule(client, args, plan["run_args"], todo, out, records)
         finally:
             remove_parts(out, plan["cases"])  # the cluster is closed: nothing writes them now
+        if interrupted:
+            # A case may have ended between the stop and the cluster's close
+            # without the client hearing of it: its archive tells.
+            for case in sweep_plan(exe, sweep, out)["cases"]:
+                if case["case"] not in records and case["complete"]:
+                    records[case["case"]] = {"status": "completed"}
     else:
         say(summary)
     code = write_index(exe, sweep, out, records)
     return EXIT_INTERRUPTED if interrupted else code
 
 
+#: How often the client looks for workers that joined while cases wait and
+#: redraws the progress bar's time.
+POLL_SECONDS = 1.0
+
+
 def schedule(client, args, run_args, todo, out, records) -> bool:
-    """Run `todo` on the cluster; fill `records`; whether it was interrupted."""
-    from distributed import as_completed
+    """Run `todo` on the cluster; fill `records`; whether it was interrupted.
+
+    The cases are handed to the scheduler no faster than the cluster's task
+    threads take them (one per thread; workers may join or leave): a worker
+    holds no case beyond the ones it runs. So a case waiting its turn is not
+    charged with the loss of a worker it never ran on (Dask counts every
+    case a dead worker held against its `allowed_failures`), and the last
+    cases go to whichever workers are free first rather than to the queue
+    of a busy one (the scheduler assigns up front what it does not queue)."""
+    from distributed import wait
 
     # A path (not a name looked up on PATH) is made absolute: workers need not share our cwd.
     worker_binary = str(pathlib.Path(args.binary).resolve()) if args.binary and os.sep in args.binary \
         else args.binary or "landing-fsi"
+    if __name__ != "__main__":
+        # Imported (scripts/sweep_dask_slurm.py, a user's script): the task
+        # refers to this module by name, so the scheduler and every worker,
+        # also those that join later, get it (a script's __main__ is sent by
+        # value instead). Under a fixed name: a re-run replaces it.
+        from distributed.diagnostics.plugin import SchedulerUploadFile, UploadFile
+
+        for plugin in (SchedulerUploadFile(__file__), UploadFile(__file__)):
+            client.register_plugin(plugin, name="landing-fsi-sweep-dask")
     info = client.scheduler_info()
     say(f"scheduler {info.get('address', '?')}, {len(info.get('workers', {}))} workers")
     say(f"dashboard {client.dashboard_link}")
-    futures = {
-        client.submit(
-            run_case, worker_binary, run_args, case, str(out), args.threads,
-            key=f"landing-fsi-case-{uuid.uuid4().hex[:8]}-{case['case']}",
-            retries=args.retries, pure=False,
-        ): case["case"]
-        for case in todo
-    }
-    bar = ProgressBar(len(futures))
+    if not info.get("workers"):
+        say("no workers yet: the cases wait for workers to join the scheduler")
+    waiting = list(reversed(todo))  # pop() takes the cases in the sweep's order
+    running: dict = {}  # future → case name
+
+    def top_up():
+        threads = sum(client.nthreads().values())
+        while waiting and len(running) < max(threads, 1):
+            case = waiting.pop()
+            future = client.submit(
+                run_case, worker_binary, run_args, case, str(out), args.threads,
+                key=f"landing-fsi-case-{uuid.uuid4().hex[:8]}-{case['case']}",
+                retries=args.retries, pure=False,
+            )
+            running[future] = case["case"]
+
+    bar = ProgressBar(len(todo))
     try:
-        for future in as_completed(futures):
-            name = futures[future]
-            records[name] = record = record_of(future)
-            bar.done(name, record.pop("shown", None) or record["status"] + (f": {record['error']}" if record.get("error") else ""))
+        while waiting or running:
+            if waiting:
+                top_up()
+            try:
+                done, _ = wait(list(running), timeout=POLL_SECONDS, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                bar.draw()  # the time goes on on a terminal
+                continue  # no case ended: look for workers that joined
+            for future in done:
+                name = running.pop(future)
+                records[name] = record = record_of(future)
+                bar.done(name, record.pop("shown", None)
+                         or record["status"] + (f": {record['error']}" if record.get("error") else ""))
     except KeyboardInterrupt:
-        client.cancel(list(futures))
-        for future, name in futures.items():
-            if future.status == "finished" and name not in records:
+        client.cancel(list(running))
+        for future, name in running.items():
+            if future.status == "finished":
                 records[name] = record_of(future)
                 records[name].pop("shown", None)
         bar.close()
@@ -397,12 +467,6 @@ def say(msg: str):
 
 def main(argv=None) -> int:
     args = parse_args(argv)
-    if __name__ != "__main__":
-        # Imported (bench, own scripts): ship this module's task to workers
-        # that do not have it, as a script's __main__ is shipped.
-        import cloudpickle
-
-        cloudpickle.register_pickle_by_value(sys.modules[__name__])
     try:
         return run(args)
     except Failure as e:

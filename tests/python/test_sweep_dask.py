@@ -81,7 +81,7 @@ def existing_scheduler(tmp_path_factory):
     address = f"tcp://127.0.0.1:{port}"
     common = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp)
     scheduler = subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port),
-                                  "--no-dashboard", "--no-show"], **common)
+                                  "--dashboard-address", "127.0.0.1:0"], **common)
     worker = subprocess.Popen([str(DASK), "worker", address, "--host", "127.0.0.1", "--nworkers", "1",
                                "--nthreads", "1", "--no-dashboard", "--no-nanny"], **common)
     yield address
@@ -158,19 +158,13 @@ def test_a_rerun_skips_every_completed_case(six):
     assert six["second"]["dask"] == six["second"]["rust"], "the same files as landing-fsi sweep's re-run"
 
 
-def test_a_worker_killed_in_the_middle_of_a_case(binary, tmp_path):
-    """SIGKILL to the worker process running a case: the case is run again on
-    a worker, every case ends completed, no temporary file is left, and every
-    archive is the one `landing-fsi sweep` writes."""
-    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(3)]
-    # 200 steps on a 600-element free surface: about half a second each on
-    # an idle machine (long enough to be caught running), little to read
-    # back for the index.
-    sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
-    out = tmp_path / "dask"
+def start_and_kill_a_worker(binary, sweep, out, *options):
+    """sweep-dask on a LocalCluster of 2 workers; SIGKILL to the worker
+    process of the first case caught running. The sweep's (returncode,
+    stdout, stderr) and the archive name of the case that was running."""
     env = dict(os.environ, LANDING_PYTHON=sys.executable)
     proc = subprocess.Popen([str(SWEEP_DASK), sweep, "-o", out, "--workers", "2", "--binary", binary,
-                             "--dashboard", "127.0.0.1:0", "--threads", "1"],
+                             "--dashboard", "127.0.0.1:0", "--threads", "1", *map(str, options)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     killed = None
     deadline = time.monotonic() + 90
@@ -191,12 +185,46 @@ def test_a_worker_killed_in_the_middle_of_a_case(binary, tmp_path):
     assert killed is not None, f"no case was caught running\n{stderr}"
     part, run = killed
     run.wait(timeout=10)  # the run died with its worker
-    assert proc.returncode == 0, stderr
+    archive = pathlib.Path(part).name[1:].split(".mcap.")[0] + ".mcap"
+    return proc.returncode, stdout, stderr, archive
+
+
+def test_a_worker_killed_in_the_middle_of_a_case(binary, tmp_path):
+    """SIGKILL to the worker process running a case: the case is run again on
+    a worker, every case ends completed, no temporary file is left, and every
+    archive is the one `landing-fsi sweep` writes."""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(3)]
+    # 200 steps on a 600-element free surface: about half a second each on
+    # an idle machine (long enough to be caught running), little to read
+    # back for the index.
+    sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
+    out = tmp_path / "dask"
+    code, _, stderr, _ = start_and_kill_a_worker(binary, sweep, out)
+    assert code == 0, stderr
     assert sorted(p.name for p in out.iterdir()) == sorted([f"c{k}.mcap" for k in range(3)] + ["index.json", "index.csv"])
     assert all(e["status"] == "completed" for e in index(out).values())
     reference = tmp_path / "rust"
     subprocess.run([binary, "sweep", sweep, "-o", reference, "-j", "2"], check=True, capture_output=True)
     assert snapshot(out) == snapshot(reference)
+
+
+def test_retries_counts_the_attempts_of_the_case_that_was_running(binary, tmp_path):
+    """--retries 0: the case running on the killed worker fails, named as lost
+    with its worker, and only it: a worker holds no case beyond the one it
+    runs (4 cases on 2 workers), so no case waiting its turn is charged with
+    the loss."""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(4)]
+    sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
+    out = tmp_path / "dask"
+    code, _, stderr, archive = start_and_kill_a_worker(binary, sweep, out, "--retries", 0)
+    assert code == 1, stderr
+    ix = index(out)
+    lost = archive.removesuffix(".mcap")
+    assert ix[lost]["status"] == "failed"
+    assert ix[lost]["error"].startswith("lost with its worker on 1 attempts"), ix[lost]["error"]
+    assert [n for n, e in ix.items() if e["status"] != "completed"] == [lost], stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [f"c{k}.mcap" for k in range(4) if f"c{k}" != lost] + ["index.json", "index.csv"])
 
 
 def test_an_unreachable_scheduler_is_a_one_line_error(binary, tmp_path):
@@ -208,3 +236,90 @@ def test_an_unreachable_scheduler_is_a_one_line_error(binary, tmp_path):
     assert len(lines) == 1 and lines[0].startswith(f"sweep-dask: error: cannot reach the Dask scheduler at {address}"), r.stderr
     assert "Traceback" not in r.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_path):
+    """SIGINT to the whole process group (Ctrl-C in a terminal) once a case
+    has ended: exit 130, no run left behind, no temporary file, and the
+    index names as completed exactly the cases whose archives are in DIR
+    (also one that ended while the sweep was being stopped), the others as
+    not run."""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(8)]
+    sweep = write_sweep(tmp_path / "int.json", base_config(end=1.0, free_surface=600), cases)
+    out = tmp_path / "dask"
+    env = dict(os.environ, LANDING_PYTHON=sys.executable)
+    proc = subprocess.Popen([str(SWEEP_DASK), sweep, "-o", out, "--workers", "2", "--binary", binary,
+                             "--dashboard", "127.0.0.1:0", "--threads", "1"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            start_new_session=True)
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline and proc.poll() is None and not list(out.glob("*.mcap")):
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr, stderr
+    archives = {p.name.removesuffix(".mcap") for p in out.glob("*.mcap")}
+    assert archives and not list(out.glob(".*")), sorted(p.name for p in out.iterdir())
+    ix = index(out)
+    assert {n for n, e in ix.items() if e["status"] == "completed"} == archives
+    assert all(e["error"] == "not run (the sweep was stopped)" for n, e in ix.items() if n not in archives)
+    assert len(archives) < len(cases), "stopped before the end"
+    left = [p for p in psutil.process_iter(["cmdline"]) if any(str(out) in a for a in p.info["cmdline"] or [])]
+    assert not left, left
+
+
+def one_line_error(r, start):
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"sweep-dask: error: {start}"), r.stderr
+
+
+def test_a_missing_or_wrong_binary_is_a_one_line_error(tmp_path):
+    sweep = write_sweep(tmp_path / "one.json", base_config(), [{"name": "base"}])
+    missing = tmp_path / "bin" / "landing-fsi"
+    one_line_error(sweep_dask(sweep, "-o", tmp_path / "out", "--binary", missing),
+                   f"{missing}: not found or not executable (give --binary PATH")
+    # Not landing-fsi (or one without `sweep --plan`): its output is no plan.
+    one_line_error(sweep_dask(sweep, "-o", tmp_path / "out", "--binary", "/bin/true"),
+                   "/bin/true: not a landing-fsi binary")
+    # Without --binary and none on PATH: the error names the one built here.
+    r = subprocess.run([sys.executable, ROOT / "scripts" / "sweep_dask.py", sweep, "-o", tmp_path / "out"],
+                       capture_output=True, text=True, timeout=60, env=dict(os.environ, PATH=str(tmp_path)))
+    one_line_error(r, "landing-fsi: not found or not executable (give --binary PATH")
+    if (ROOT / "target" / "release" / "landing-fsi").is_file():
+        assert f"--binary {ROOT / 'target' / 'release' / 'landing-fsi'}" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_python_without_dask_is_a_one_line_error(binary, tmp_path):
+    """The script run by a Python that cannot import dask (as if it were not
+    installed there): one line that says how to install it, exit 2."""
+    sweep = write_sweep(tmp_path / "one.json", base_config(), [{"name": "base"}])
+    code = ("import runpy, sys\n"
+            "sys.modules['dask'] = None  # import dask fails as when it is not installed\n"
+            f"sys.argv = ['sweep-dask', {str(sweep)!r}, '-o', {str(tmp_path / 'out')!r}, '--binary', {str(binary)!r}]\n"
+            f"runpy.run_path({str(ROOT / 'scripts' / 'sweep_dask.py')!r}, run_name='__main__')\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    one_line_error(r, "dask is not installed for ")
+    assert "pip install -r scripts/requirements.txt" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_imported_as_a_module_on_workers_that_lack_it(binary, tmp_path, existing_scheduler):
+    """sweep_dask imported by another script (as scripts/sweep_dask_slurm.py
+    does) on a scheduler whose worker runs elsewhere, without scripts/ on
+    its path: the worker gets the module and runs the cases. (Last in this
+    file: were the worker to die of it, the scheduler fixture would have no
+    worker left.)"""
+    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(2)]
+    sweep = write_sweep(tmp_path / "two.json", base_config(), cases)
+    out = tmp_path / "out"
+    code = ("import sys\n"
+            f"sys.path.insert(0, {str(ROOT / 'scripts')!r})\n"
+            "import sweep_dask\n"
+            f"sys.exit(sweep_dask.main([{str(sweep)!r}, '-o', {str(out)!r}, '--scheduler', {existing_scheduler!r}, "
+            f"'--binary', {str(binary)!r}]))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert all(e["status"] == "completed" for e in index(out).values())
