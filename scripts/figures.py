@@ -163,7 +163,7 @@ class Run:
         mesh = next(self.archive.messages("/mesh"), None)
         if mesh is None:
             raise ArchiveError(str(path), "holds no /mesh message")
-        self.mesh = json.loads(mesh[2])
+        self.mesh = _json(self.archive.path, "/mesh", mesh[2])
         self.path = self.archive.path
         self.metadata = self.archive.metadata
         self.scales = self.mesh["scales"]
@@ -179,8 +179,19 @@ class Run:
             if "/summary" in self.archive.topics:
                 for _, _, data in self.archive.messages("/summary"):
                     last = data
-            self._summary = json.loads(last) if last is not None else None
+            self._summary = _json(self.path, "/summary", last) if last is not None else None
         return self._summary
+
+
+def _json(path: str, topic: str, data: bytes):
+    """A message's JSON object, or the one-line ArchiveError a damaged one gives."""
+    try:
+        doc = json.loads(data)
+    except (ValueError, RecursionError):
+        raise ArchiveError(path, f"its {topic} message is not JSON") from None
+    if not isinstance(doc, dict):
+        raise ArchiveError(path, f"its {topic} message is not a JSON object")
+    return doc
 
 
 class _Topics:
@@ -201,7 +212,8 @@ class _Fields:
     def __getitem__(self, name):
         cache = self._topics._cache
         if (self._topic, name) not in cache:
-            cache[self._topic, name] = self._topics._archive.field(self._topic, name)
+            archive = self._topics._archive
+            cache[self._topic, name] = _some(archive, self._topic, archive.field(self._topic, name))
         return cache[self._topic, name]
 
 
@@ -224,7 +236,16 @@ def load_sweep(folder) -> list[tuple[str, dict, Run]]:
 
 
 def times_of(run: Run, topic: str) -> np.ndarray:
-    return run.archive.times(topic)
+    return _some(run.archive, topic, run.archive.times(topic))
+
+
+def _some(archive, topic: str, values: np.ndarray) -> np.ndarray:
+    """`values`, unless there are none: a file cut before its first step (or
+    with every message of the topic lost) has nothing to draw, said in one line."""
+    if len(values) == 0:
+        why = f" ({archive.damage})" if archive.damage else ""
+        raise ArchiveError(archive.path, f"no {topic} message readable{why}: nothing to draw")
+    return values
 
 
 def interface_x(run: Run) -> np.ndarray:

@@ -291,7 +291,7 @@ def _decode(path, raw: _Raw, *, every, t_from, t_to, reach) -> Run:
         raise ArchiveError(path, "holds no /mesh message: not a whole landing-fsi archive")
     try:
         mesh = json.loads(raw.messages[MESH][1][0])
-    except ValueError:
+    except (ValueError, RecursionError):
         raise ArchiveError(path, "its /mesh message is not JSON") from None
     if str(mesh.get("format_version")) != raw.metadata.get("format_version", "").strip():
         raise ArchiveError(
@@ -303,7 +303,7 @@ def _decode(path, raw: _Raw, *, every, t_from, t_to, reach) -> Run:
     if SUMMARY in raw.messages:
         try:
             summary = json.loads(raw.messages[SUMMARY][1][-1])
-        except ValueError:
+        except (ValueError, RecursionError):
             summary = None
     # The two messages shown as they are: they must be what their schemas say.
     for topic, doc in ((MESH, mesh), (SUMMARY, summary)):
@@ -315,7 +315,7 @@ def _decode(path, raw: _Raw, *, every, t_from, t_to, reach) -> Run:
     if raw.config is not None:
         try:
             config = json.loads(raw.config)
-        except ValueError:
+        except (ValueError, RecursionError):
             config = None
 
     per_step = {t: v for t, v in raw.messages.items() if t not in (MESH, SUMMARY, EVENTS)}
@@ -358,7 +358,7 @@ def _decode(path, raw: _Raw, *, every, t_from, t_to, reach) -> Run:
     for d in raw.messages.get(EVENTS, ([], []))[1]:
         try:
             e = json.loads(d)
-        except ValueError:
+        except (ValueError, RecursionError):
             raise ArchiveError(path, "an /events message is not JSON") from None
         if isinstance(e, dict) and isinstance(e.get("t"), (int, float)) and lo_t <= e["t"] <= hi_t:
             events.append(e)
@@ -426,7 +426,7 @@ def _schema_of(raw: _Raw, topic: str) -> dict | None:
             if s is not None and s.encoding == "jsonschema":
                 try:
                     return json.loads(s.data)
-                except ValueError:
+                except (ValueError, RecursionError):
                     return None
     return None
 
@@ -501,7 +501,7 @@ def _decode_json(path, topic, datas) -> dict[str, np.ndarray]:
     for d in datas:
         try:
             rows.append(json.loads(d))
-        except ValueError:
+        except (ValueError, RecursionError):
             raise ArchiveError(path, f"a {topic} message is not JSON") from None
     out = {}
     for name, first in rows[0].items():
@@ -552,7 +552,7 @@ def _decode_free_surface(path, topic, times, datas, surface: Surface) -> Series:
                 m = json.loads(d)
                 steps[i] = int(m["step"])
                 rows[i] = np.array([np.nan if x is None else x for x in m["eta"][a:b]], dtype=np.float64)
-            except (ValueError, KeyError, TypeError):
+            except (ValueError, KeyError, TypeError, RecursionError):
                 raise ArchiveError(path, f"a {topic} message has no usable η") from None
     return Series(topic, times, steps, {"eta": rows[:, idx - a]})
 

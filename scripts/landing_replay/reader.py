@@ -100,7 +100,7 @@ class Archive:
                         if s is not None and s.encoding == "jsonschema":
                             try:
                                 self._schemas[r.topic] = json.loads(s.data)
-                            except ValueError:
+                            except (ValueError, RecursionError):
                                 raise ArchiveError(self.path, f"the schema of {r.topic} is not JSON") from None
                     elif isinstance(r, mcap_read.Metadata) and r.name == METADATA_NAME:
                         self.metadata = dict(r.metadata)
@@ -126,7 +126,7 @@ class Archive:
         if config is not None:
             try:
                 self.config = json.loads(config)
-            except ValueError:
+            except (ValueError, RecursionError):
                 raise ArchiveError(self.path, f"its {CONFIG_ATTACHMENT} is not JSON") from None
 
     @property
@@ -199,7 +199,7 @@ class Archive:
         for _, t, data in self.messages(topic):
             try:
                 doc = json.loads(data)
-            except ValueError:
+            except (ValueError, RecursionError):
                 raise ArchiveError(self.path, f"a {topic} message at t = {t * 1e-9:g} s is not JSON") from None
             value = _dig(doc, name.split("."))
             if value is _MISSING:

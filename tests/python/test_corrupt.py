@@ -184,3 +184,47 @@ def test_the_replay_on_a_sample_exits_0_1_or_2_without_traceback(tiny, tmp_path)
         assert "Traceback" not in out.stderr, (what, out.stderr)
         if out.returncode == 2:
             assert len(out.stderr.strip().splitlines()) == 1 and str(p) in out.stderr, (what, out.stderr)
+
+
+def test_the_figures_on_damaged_variants_exit_0_or_2_in_one_line(tiny, tmp_path):
+    """scripts/figures.py in process (matplotlib off-screen) on every cut at
+    and inside a record up to the second chunk (a file cut after its head
+    and before its first step once gave a traceback), every fifth cut after
+    it and a seeded sample of the other damage: exit 0 or 2, and an exit 2
+    is one line naming the file."""
+    import contextlib
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import figures
+
+    vs = variants(tiny, 17)
+    cuts = [v for v in vs if v[0].startswith("cut")]
+    rest = [v for v in vs if not v[0].startswith("cut")]
+    modes = ("--envelope", "--gear", "--paper")
+    # Every cut up to the second chunk in full, every fifth one after it.
+    second = [at for at, op, _ in records(tiny) if op == 0x06][1]
+    early = [v for v in cuts if len(v[1]) <= second + 9]
+    late = [v for v in cuts if len(v[1]) > second + 9]
+    sample = [(w, b, m) for w, b in early for m in modes]
+    sample += [(w, b, modes[k % 3]) for k, (w, b) in enumerate(late[::5])]
+    rng = random.Random(5)
+    sample += [(*rest[rng.randrange(len(rest))], m) for _ in range(8) for m in modes]
+    failures = []
+    for k, (what, b, mode) in enumerate(sample):
+        p = tmp_path / f"f{k}.mcap"
+        p.write_bytes(b)
+        err = io.StringIO()
+        try:
+            with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+                code = figures.main([mode, str(p), "-o", str(tmp_path / "out"), "--force"])
+        except Exception as e:  # noqa: BLE001 - the failure is what is looked for
+            failures.append(f"{what} {mode}: {type(e).__name__}: {e}")
+            continue
+        lines = err.getvalue().strip().splitlines()
+        if code not in (0, 2) or (code == 2 and (len(lines) != 1 or str(p) not in lines[0])):
+            failures.append(f"{what} {mode}: exit {code}: {err.getvalue()!r}")
+        p.unlink()
+    assert not failures, "\n".join(failures[:20])

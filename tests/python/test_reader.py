@@ -295,3 +295,45 @@ def test_figures_refuse_a_bad_or_partial_archive_in_one_line(binary, small_archi
         assert out.returncode == 2, out.stderr
         lines = out.stderr.strip().splitlines()
         assert len(lines) == 1 and str(bad) in lines[0] and words in lines[0], out.stderr
+
+
+def test_a_message_nested_past_the_parser_is_one_line(small_archive, tmp_path):
+    """A /loads message that is 100 000 '[' (JSON nested deeper than Python's
+    parser recurses), written by the stock writer: read_archive and the
+    replay's reader refuse it in one line naming the file, not with a
+    RecursionError."""
+    from mcap.writer import Writer
+
+    from landing_replay import archive
+
+    bad = tmp_path / "deep.mcap"
+    with open(small_archive, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        md = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+        att = list(reader.iter_attachments())
+        msgs = list(reader.iter_messages())
+    with open(bad, "wb") as out:
+        w = Writer(out)
+        w.start(profile="landing-fsi", library="test")
+        ids = {}
+        for cid, c in summary.channels.items():
+            s = summary.schemas[c.schema_id]
+            ids[cid] = w.register_channel(c.topic, c.message_encoding, w.register_schema(s.name, s.encoding, s.data))
+        for name, values in md.items():
+            w.add_metadata(name, values)
+        for a in att:
+            w.add_attachment(a.create_time, a.log_time, a.name, a.media_type, a.data)
+        deep = False
+        for _, c, m in msgs:
+            data = m.data
+            if c.topic == "/loads" and not deep:
+                data, deep = b"[" * 100_000, True
+            w.add_message(ids[c.id], m.log_time, data, m.publish_time)
+        w.finish()
+    with pytest.raises(ArchiveError) as e:
+        read_archive(bad).field("/loads", "fd_over_f0")
+    assert str(bad) in str(e.value) and "not JSON" in str(e.value) and "\n" not in str(e.value)
+    with pytest.raises(ArchiveError) as e:
+        archive.read(str(bad))
+    assert str(bad) in str(e.value) and "\n" not in str(e.value)
