@@ -744,6 +744,7 @@ fn info_truncated(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
             "last_step": last_step,
             "last_time": r.last_time_ns.map(|t| t as f64 / 1e9),
             "stopped": r.stopped,
+            "checked": landing_fsi::archive::RECOVER_CHECKED,
         });
         println!(
             "{}",
@@ -777,6 +778,7 @@ fn info_truncated(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
             ""
         }
     );
+    println!("checked   {}", landing_fsi::archive::RECOVER_CHECKED);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -463,6 +463,12 @@ fn killed_run_leaves_streamable_chunks() {
         text.contains("sigkill.mcap") && text.contains("TRUNCATED"),
         "{text}"
     );
+    // What it rests on, and where to check the rest.
+    assert!(
+        text.contains("checked   the head and the complete chunks")
+            && text.contains("`landing-fsi verify` checks every record"),
+        "{text}"
+    );
     // info and the reader count through one streaming reader: the same
     // messages, those of the chunks whole before the cut.
     assert!(
@@ -475,6 +481,7 @@ fn killed_run_leaves_streamable_chunks() {
         .unwrap();
     let v: Value = serde_json::from_slice(&o.stdout).expect("json");
     assert_eq!(v["truncated"], true);
+    assert!(v["checked"].as_str().unwrap().contains("landing-fsi verify"));
     assert_eq!(v["messages"], messages as u64);
     let gear = v["topics"]
         .as_array()

@@ -317,6 +317,11 @@ fn read_all(path: &Path, original: &Path) {
             }
         }
     }
+    // What `info` and `reproduce` read of a cut file, and the sweep's
+    // check of whose run an unfinished archive is.
+    if let Ok(r) = landing_fsi::archive::recover(path) {
+        let _ = serde_json::to_string(&r).unwrap();
+    }
     if let Ok(s) = ArchiveStream::open(path) {
         for m in s {
             if m.is_err() {
@@ -431,4 +436,77 @@ fn the_binary_gives_one_line_and_exit_0_1_or_2_on_a_sample() {
         }
         let _ = std::fs::remove_file(&p);
     }
+}
+
+/// The sweep's skip check on a damaged archive in its folder: the case is
+/// skipped only when its results read back as the undamaged file's, run
+/// again when the file is its own unfinished attempt, and otherwise fails
+/// with one line naming the file; never a panic or an allocation beyond
+/// the file.
+#[test]
+fn the_sweeps_skip_check_on_damaged_archives() {
+    let _lock = MEASURE.lock().unwrap_or_else(|e| e.into_inner());
+    let (path, _) = original();
+    let dir = path.parent().unwrap().join("sweep");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut config = common::small();
+    config.water.free_surface_elements_per_side = 20;
+    config.time.end = 0.05;
+    let spec = serde_json::json!({
+        "base": config,
+        "cases": [{ "name": "c", "set": {} }],
+    });
+    let file = path.parent().unwrap().join("sweep.json");
+    std::fs::write(&file, spec.to_string()).unwrap();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let first = landing_fsi::sweep::run(&file, &dir, 1, false, &stop).expect("sweep");
+    assert_eq!(first[0].status, landing_fsi::sweep::Status::Completed);
+    let archive = dir.join("c.mcap");
+    let bytes = std::fs::read(&archive).unwrap();
+    let variants = variants(&bytes, 0x5eeb);
+    let mut rng = Rng(11);
+    let justified = 64 * bytes.len() + (1 << 20);
+    let mut seen = std::collections::BTreeMap::new();
+    let mut failures = Vec::new();
+    for _ in 0..80 {
+        let (what, b) = &variants[rng.below(variants.len())];
+        std::fs::write(&archive, b).unwrap();
+        LARGEST.store(0, Ordering::Relaxed);
+        let outcome = std::panic::catch_unwind(|| landing_fsi::sweep::run(&file, &dir, 1, false, &stop));
+        let largest = LARGEST.load(Ordering::Relaxed);
+        // A re-run allocates for its own model; the bound is the reading's.
+        let Ok(Ok(index)) = outcome else {
+            failures.push(format!("{what}: the sweep panicked or failed: {outcome:?}"));
+            continue;
+        };
+        let e = &index[0];
+        *seen.entry(format!("{:?}", e.status)).or_insert(0) += 1;
+        match e.status {
+            landing_fsi::sweep::Status::Failed => {
+                let err = e.error.as_deref().unwrap_or("");
+                if err.lines().count() != 1 || !err.contains("c.mcap") {
+                    failures.push(format!("{what}: failed without one line naming the file: {err}"));
+                }
+            }
+            landing_fsi::sweep::Status::Skipped => {
+                // Skipped: its results were read back from the damaged file
+                // (damage the readers do not use, e.g. the data section's
+                // copy of a schema): they must be the undamaged file's.
+                if largest > justified {
+                    failures.push(format!("{what}: allocated {largest} bytes"));
+                }
+                if e.peaks != first[0].peaks || e.spectra != first[0].spectra {
+                    failures.push(format!("{what}: skipped with other results"));
+                }
+            }
+            landing_fsi::sweep::Status::Completed => {
+                // Run again: the file was this case's unfinished attempt.
+                if !matches!(verify(&archive).verdict, Verdict::Whole) {
+                    failures.push(format!("{what}: re-run left an archive verify refuses"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    eprintln!("sweep outcomes over 80 damaged archives: {seen:?}");
 }

@@ -18,7 +18,7 @@ mod write;
 pub use mcap_file::Compressor;
 pub use mcap_read::McapDamage;
 pub use read::{ArchiveError, ArchiveInfo, ArchiveReader, ArchivedMessage, Summary, TopicInfo};
-pub use recover::{recover, Recovered};
+pub use recover::{recover, Recovered, RECOVER_CHECKED};
 pub use stream::ArchiveStream;
 pub use verify::{verify, Problem, Verdict, VerifyReport};
 pub use write::{ArchiveOptions, ArchiveWriter};

@@ -4,11 +4,15 @@
 //! [`recover`] reads both in one linear pass, so `info` can say how far
 //! the run got and `reproduce` can run its configuration again.
 
+use super::mcap_read::{self, Records, MAGIC};
 use super::{ArchiveError, ArchiveStream, TopicInfo, CONFIG_ATTACHMENT, METADATA_NAME};
-use mcap::read::Options;
-use mcap::records::Record;
+use mcap::records::op;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+/// What `info` of a truncated archive rests on (its `checked` line).
+pub const RECOVER_CHECKED: &str =
+    "the head and the complete chunks (their sizes and CRCs) only, the file being cut; `landing-fsi verify` checks every record and message";
 
 /// The readable part of a truncated archive.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -38,7 +42,7 @@ pub struct Recovered {
 pub fn recover(path: &Path) -> Result<Recovered, ArchiveError> {
     let p = path.to_path_buf();
     let buf = std::fs::read(path).map_err(|e| ArchiveError::Unreadable(p.clone(), e))?;
-    if !buf.starts_with(b"\x89MCAP0\r\n") {
+    if !buf.starts_with(MAGIC) {
         return Err(ArchiveError::NotMcap(p));
     }
     let mut out = Recovered {
@@ -51,21 +55,31 @@ pub fn recover(path: &Path) -> Result<Recovered, ArchiveError> {
         last_time_ns: None,
         stopped: None,
     };
-    let options = Options::IgnoreEndMagic.into();
-    let records = mcap::read::LinearReader::new_with_options(&buf, options)
-        .map_err(|e| ArchiveError::Corrupt(p.clone(), e.to_string()))?;
-    for r in records {
-        match r {
-            Ok(Record::Metadata(m)) if m.name == METADATA_NAME => out.metadata = Some(m.metadata),
-            Ok(Record::Attachment { header, data, .. }) if header.name == CONFIG_ATTACHMENT => {
-                out.config_json = Some(data.into_owned())
-            }
+    // The head, read with every length bounded by what holds it (the stock
+    // reader sizes a string from its length field: a damaged one asked for
+    // gigabytes).
+    for r in Records::new(&buf[MAGIC.len()..], MAGIC.len() as u64) {
+        let Ok(r) = r else { break };
+        match r.opcode {
+            op::METADATA => match mcap_read::metadata(&r) {
+                Ok(m) if m.name == METADATA_NAME => out.metadata = Some(m.metadata),
+                Ok(_) => {}
+                Err(_) => break,
+            },
+            op::ATTACHMENT => match mcap_read::attachment(&r) {
+                Ok(a) if a.name == CONFIG_ATTACHMENT => {
+                    if a.crc != 0 && a.crc != a.computed_crc {
+                        break;
+                    }
+                    out.config_json = Some(a.data.to_vec())
+                }
+                Ok(_) => {}
+                Err(_) => break,
+            },
             // The head comes first; the rest is chunks.
-            Ok(Record::Chunk { .. }) if out.metadata.is_some() && out.config_json.is_some() => {
-                break
-            }
-            Ok(_) => {}
-            Err(_) => break,
+            op::CHUNK if out.metadata.is_some() && out.config_json.is_some() => break,
+            op::DATA_END | op::FOOTER => break,
+            _ => {}
         }
     }
     // The messages through the same streaming reader every other tool
