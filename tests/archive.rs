@@ -481,7 +481,10 @@ fn killed_run_leaves_streamable_chunks() {
         .unwrap();
     let v: Value = serde_json::from_slice(&o.stdout).expect("json");
     assert_eq!(v["truncated"], true);
-    assert!(v["checked"].as_str().unwrap().contains("landing-fsi verify"));
+    assert!(v["checked"]
+        .as_str()
+        .unwrap()
+        .contains("landing-fsi verify"));
     assert_eq!(v["messages"], messages as u64);
     let gear = v["topics"]
         .as_array()

@@ -339,9 +339,32 @@ fn read_all(path: &Path, original: &Path) {
 fn every_reader_survives_every_damaged_variant() {
     let _lock = MEASURE.lock().unwrap_or_else(|e| e.into_inner());
     let (path, bytes) = original();
-    let variants = variants(bytes, 0x005e_ed15);
+    survive_every_variant(path, bytes, 0x005e_ed15, "variants");
+}
+
+/// The same run rewritten by the stock `mcap` writer (its own chunking,
+/// channels in the chunks, message indexes) as format versions 1 and 2:
+/// the readers' paths for older archives and another writer's layout.
+#[test]
+fn every_reader_survives_damaged_older_versions_by_another_writer() {
+    let _lock = MEASURE.lock().unwrap_or_else(|e| e.into_inner());
+    let (path, bytes) = original();
+    for (version, seed) in [("1", 0x0001_0ff1), ("2", 0x0002_0ff2)] {
+        let stock = path.with_file_name(format!("stock-v{version}.mcap"));
+        common::rewrite_with_stock_writer(bytes, &stock, version);
+        assert_eq!(verify(&stock).verdict, Verdict::Whole);
+        let stock_bytes = std::fs::read(&stock).unwrap();
+        survive_every_variant(&stock, &stock_bytes, seed, &format!("variants-v{version}"));
+    }
+}
+
+/// Every variant of `bytes` (the file at `path`) through every reader: no
+/// panic, no allocation beyond what the file justifies, and verify finds
+/// the damage.
+fn survive_every_variant(path: &Path, bytes: &[u8], seed: u64, folder: &str) {
+    let variants = variants(bytes, seed);
     assert!(variants.len() >= 500, "{} variants", variants.len());
-    let dir = path.parent().unwrap().join("variants");
+    let dir = path.parent().unwrap().join(folder);
     std::fs::create_dir_all(&dir).unwrap();
     // What the file can justify: a chunk's records decompressed, a few
     // buffers of the file's size. Anything near the 2^40-byte lengths
@@ -364,7 +387,7 @@ fn every_reader_survives_every_damaged_variant() {
             ));
         }
         verdicts[verify(&p).verdict.exit_code() as usize] += 1;
-        if b != bytes && verify(&p).verdict == Verdict::Whole {
+        if b.as_slice() != bytes && verify(&p).verdict == Verdict::Whole {
             // Some damage is invisible (a byte of padding nobody reads, a
             // flipped bit in a CRC-less place): list it to be judged.
             failures.push(format!("{what}: verify calls the damaged file whole"));
@@ -380,7 +403,8 @@ fn every_reader_survives_every_damaged_variant() {
     // verify finds the damage in all but a few (and says "not an archive"
     // only for the ones cut before the header or with it destroyed).
     eprintln!(
-        "verify verdicts over {} variants: whole {}, problems {}, not an archive {}",
+        "{}: verify verdicts over {} variants: whole {}, problems {}, not an archive {}",
+        path.display(),
         variants.len(),
         verdicts[0],
         verdicts[1],
@@ -472,7 +496,8 @@ fn the_sweeps_skip_check_on_damaged_archives() {
         let (what, b) = &variants[rng.below(variants.len())];
         std::fs::write(&archive, b).unwrap();
         LARGEST.store(0, Ordering::Relaxed);
-        let outcome = std::panic::catch_unwind(|| landing_fsi::sweep::run(&file, &dir, 1, false, &stop));
+        let outcome =
+            std::panic::catch_unwind(|| landing_fsi::sweep::run(&file, &dir, 1, false, &stop));
         let largest = LARGEST.load(Ordering::Relaxed);
         // A re-run allocates for its own model; the bound is the reading's.
         let Ok(Ok(index)) = outcome else {
@@ -485,7 +510,9 @@ fn the_sweeps_skip_check_on_damaged_archives() {
             landing_fsi::sweep::Status::Failed => {
                 let err = e.error.as_deref().unwrap_or("");
                 if err.lines().count() != 1 || !err.contains("c.mcap") {
-                    failures.push(format!("{what}: failed without one line naming the file: {err}"));
+                    failures.push(format!(
+                        "{what}: failed without one line naming the file: {err}"
+                    ));
                 }
             }
             landing_fsi::sweep::Status::Skipped => {

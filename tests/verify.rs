@@ -95,7 +95,7 @@ fn the_stock_writers_copy_verifies_whole_in_both_format_versions() {
     let (path, bytes) = good();
     for version in ["1", "2", "3"] {
         let out = temp(&format!("stock-v{version}.mcap"));
-        rewrite_with_stock_writer(bytes, &out, version);
+        common::rewrite_with_stock_writer(bytes, &out, version);
         let v = verify(&out);
         assert_eq!(v.verdict, Verdict::Whole, "v{version}: {v}");
         assert_eq!(v.format_version, Some(version.parse().unwrap()));
@@ -108,72 +108,13 @@ fn the_stock_writers_copy_verifies_whole_in_both_format_versions() {
         );
     }
     let out = temp("stock-v4.mcap");
-    rewrite_with_stock_writer(bytes, &out, "4");
+    common::rewrite_with_stock_writer(bytes, &out, "4");
     assert!(problems(&out).contains("format version 4; this build reads 1, 2 and 3"));
     let e = ArchiveReader::open(&out).err().unwrap().to_string();
     assert!(
         e.contains("incompatible") && e.contains("format version 4"),
         "{e}"
     );
-}
-
-fn rewrite_with_stock_writer(bytes: &[u8], out: &Path, version: &str) {
-    use std::collections::BTreeMap;
-    let file = std::fs::File::create(out).unwrap();
-    let mut w = mcap::WriteOptions::new()
-        .profile("landing-fsi")
-        .chunk_size(Some(64 * 1024))
-        .create(std::io::BufWriter::new(file))
-        .unwrap();
-    let summary = mcap::read::Summary::read(bytes).unwrap().unwrap();
-    for m in &summary.metadata_indexes {
-        let mut meta = mcap::read::metadata(bytes, m).unwrap();
-        meta.metadata
-            .insert("format_version".into(), version.into());
-        w.write_metadata(&meta).unwrap();
-    }
-    for a in &summary.attachment_indexes {
-        w.attach(&mcap::read::attachment(bytes, a).unwrap())
-            .unwrap();
-    }
-    let mut ids = BTreeMap::new();
-    for m in mcap::MessageStream::new(bytes).unwrap() {
-        let mut m = m.unwrap();
-        if let std::collections::btree_map::Entry::Vacant(slot) = ids.entry(m.channel.id) {
-            let s = m.channel.schema.as_ref().unwrap();
-            let mut data = s.data.to_vec();
-            if m.channel.topic == "/mesh" {
-                // The schema of /mesh names its format version.
-                let mut schema: serde_json::Value = serde_json::from_slice(&data).unwrap();
-                schema["properties"]["format_version"]["const"] =
-                    version.parse::<u64>().unwrap().into();
-                data = serde_json::to_vec(&schema).unwrap();
-            }
-            let sid = w.add_schema(&s.name, &s.encoding, &data).unwrap();
-            let cid = w
-                .add_channel(
-                    sid,
-                    &m.channel.topic,
-                    &m.channel.message_encoding,
-                    &BTreeMap::new(),
-                )
-                .unwrap();
-            slot.insert(cid);
-        }
-        if m.channel.topic == "/mesh" {
-            let mut v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-            v["format_version"] = version.parse::<u64>().unwrap().into();
-            m.data = serde_json::to_vec(&v).unwrap().into();
-        }
-        let header = mcap::records::MessageHeader {
-            channel_id: ids[&m.channel.id],
-            sequence: m.sequence,
-            log_time: m.log_time,
-            publish_time: m.publish_time,
-        };
-        w.write_to_known_channel(&header, &m.data).unwrap();
-    }
-    w.finish().unwrap();
 }
 
 #[test]
@@ -282,7 +223,7 @@ fn each_kind_of_damage_is_named_with_where() {
 /// the messages themselves can object.
 fn recompress_first_chunk(bytes: &[u8], f: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
     let out = temp("recompress.mcap");
-    rewrite_with_stock_writer(bytes, &out, "1");
+    common::rewrite_with_stock_writer(bytes, &out, "1");
     let stock = std::fs::read(&out).unwrap();
     let recs = records(&stock);
     let (at, _, _) = *recs.iter().find(|r| r.1 == 0x06).unwrap();

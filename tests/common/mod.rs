@@ -228,3 +228,65 @@ pub fn alternating_rms(t: &[f64], x: &[f64]) -> f64 {
         .collect();
     (v.iter().map(|d| d * d).sum::<f64>() / v.len() as f64).sqrt()
 }
+
+/// The archive `bytes` rewritten by the stock `mcap` writer (its own
+/// chunking, channels in the chunks, message indexes), with its metadata,
+/// `/mesh` and `/mesh`'s schema saying format `version`.
+pub fn rewrite_with_stock_writer(bytes: &[u8], out: &std::path::Path, version: &str) {
+    use std::collections::BTreeMap;
+    let file = std::fs::File::create(out).unwrap();
+    let mut w = mcap::WriteOptions::new()
+        .profile("landing-fsi")
+        .chunk_size(Some(64 * 1024))
+        .create(std::io::BufWriter::new(file))
+        .unwrap();
+    let summary = mcap::read::Summary::read(bytes).unwrap().unwrap();
+    for m in &summary.metadata_indexes {
+        let mut meta = mcap::read::metadata(bytes, m).unwrap();
+        meta.metadata
+            .insert("format_version".into(), version.into());
+        w.write_metadata(&meta).unwrap();
+    }
+    for a in &summary.attachment_indexes {
+        w.attach(&mcap::read::attachment(bytes, a).unwrap())
+            .unwrap();
+    }
+    let mut ids = BTreeMap::new();
+    for m in mcap::MessageStream::new(bytes).unwrap() {
+        let mut m = m.unwrap();
+        if let std::collections::btree_map::Entry::Vacant(slot) = ids.entry(m.channel.id) {
+            let s = m.channel.schema.as_ref().unwrap();
+            let mut data = s.data.to_vec();
+            if m.channel.topic == "/mesh" {
+                // The schema of /mesh names its format version.
+                let mut schema: serde_json::Value = serde_json::from_slice(&data).unwrap();
+                schema["properties"]["format_version"]["const"] =
+                    version.parse::<u64>().unwrap().into();
+                data = serde_json::to_vec(&schema).unwrap();
+            }
+            let sid = w.add_schema(&s.name, &s.encoding, &data).unwrap();
+            let cid = w
+                .add_channel(
+                    sid,
+                    &m.channel.topic,
+                    &m.channel.message_encoding,
+                    &BTreeMap::new(),
+                )
+                .unwrap();
+            slot.insert(cid);
+        }
+        if m.channel.topic == "/mesh" {
+            let mut v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            v["format_version"] = version.parse::<u64>().unwrap().into();
+            m.data = serde_json::to_vec(&v).unwrap().into();
+        }
+        let header = mcap::records::MessageHeader {
+            channel_id: ids[&m.channel.id],
+            sequence: m.sequence,
+            log_time: m.log_time,
+            publish_time: m.publish_time,
+        };
+        w.write_to_known_channel(&header, &m.data).unwrap();
+    }
+    w.finish().unwrap();
+}
