@@ -216,6 +216,109 @@ fn each_kind_of_damage_is_named_with_where() {
     assert_eq!(o.status.code(), Some(1));
 }
 
+/// What the damage test above does not reach: the checks of the indexes,
+/// the decompressed size, log times, and what a landing-fsi archive must
+/// hold (metadata, config.json, /summary). Each copy is otherwise whole
+/// (written by the stock writer, or its CRCs made right), so the problem
+/// named is the one made.
+#[test]
+fn indexes_sizes_times_and_required_parts_are_checked() {
+    let (_, bytes) = good();
+    let stock = |name: &str, edit: &mut common::StockEdit<'_>| {
+        let p = temp(name);
+        common::rewrite_edited(bytes, &p, "3", edit);
+        problems(&p)
+    };
+    let p = stock(
+        "no-metadata.mcap",
+        &mut common::StockEdit {
+            drop_metadata: true,
+            ..Default::default()
+        },
+    );
+    assert!(p.contains("no \"landing-fsi\" metadata record"), "{p}");
+    let p = stock(
+        "no-config.mcap",
+        &mut common::StockEdit {
+            drop_config: true,
+            ..Default::default()
+        },
+    );
+    assert!(p.contains("config.json: no such attachment"), "{p}");
+    let p = stock(
+        "no-summary.mcap",
+        &mut common::StockEdit {
+            drop_summary: true,
+            ..Default::default()
+        },
+    );
+    assert!(
+        p.contains("/summary: a finished file without a /summary message"),
+        "{p}"
+    );
+    // The 10th /gear message logged 1 ns after its step: not step × Δt;
+    // the 20th logged at 0: time goes back.
+    let mut n = 0;
+    let mut shift = |topic: &str, h: &mut mcap::records::MessageHeader| {
+        if topic == "/gear" {
+            n += 1;
+            if n == 10 {
+                h.log_time += 1;
+            } else if n == 20 {
+                h.log_time = 0;
+            }
+        }
+    };
+    let p = stock(
+        "times.mcap",
+        &mut common::StockEdit {
+            header: Some(&mut shift),
+            ..Default::default()
+        },
+    );
+    assert!(
+        p.contains("log time is not step") && p.contains("log time goes back"),
+        "{p}"
+    );
+
+    let recs = records(bytes);
+    let n = bytes.len();
+    let footer = n - 8 - 29;
+    let fix_summary_crc = |b: &mut [u8]| {
+        let start = u64::from_le_bytes(b[footer + 9..footer + 17].try_into().unwrap()) as usize;
+        let crc = crc32fast::hash(&b[start..footer + 25]);
+        b[footer + 25..footer + 29].copy_from_slice(&crc.to_le_bytes());
+    };
+    // A message index entry's offset moved (data CRC made right).
+    let (mi, _, _) = *recs.iter().find(|r| r.1 == 0x07).unwrap();
+    let mut b = bytes.clone();
+    // body: channel id (2), entries length (4), then (log time 8, offset 8).
+    b[mi + 9 + 2 + 4 + 8] ^= 1;
+    fix_data_crc(&mut b);
+    let p = problems(&write("message-index.mcap", &b));
+    assert!(
+        p.contains(&format!("message index of channel")) && p.contains("does not match the chunk"),
+        "{p}"
+    );
+    // A chunk index's end time changed (summary CRC made right).
+    let (ci, _, _) = *recs.iter().find(|r| r.1 == 0x08).unwrap();
+    let mut b = bytes.clone();
+    b[ci + 9 + 8] ^= 1; // message end time
+    fix_summary_crc(&mut b);
+    let p = problems(&write("chunk-index.mcap", &b));
+    assert!(
+        p.contains("chunk index 1") && p.contains("does not match its chunk"),
+        "{p}"
+    );
+    // A chunk's declared uncompressed size one more (data CRC made right).
+    let chunk = recs.iter().find(|r| r.1 == 0x06).unwrap().0;
+    let mut b = bytes.clone();
+    b[chunk + 9 + 16] = b[chunk + 9 + 16].wrapping_add(1);
+    fix_data_crc(&mut b);
+    let p = problems(&write("chunk-size.mcap", &b));
+    assert!(p.contains("chunk 1") && p.contains("header says"), "{p}");
+}
+
 /// The stock writer's copy of `bytes` with its first chunk's records
 /// changed by `f` (same length), compressed again to the same compressed
 /// length (padded with a skippable zstd frame) and the chunk CRC and data

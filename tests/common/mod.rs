@@ -233,6 +233,29 @@ pub fn alternating_rms(t: &[f64], x: &[f64]) -> f64 {
 /// chunking, channels in the chunks, message indexes), with its metadata,
 /// `/mesh` and `/mesh`'s schema saying format `version`.
 pub fn rewrite_with_stock_writer(bytes: &[u8], out: &std::path::Path, version: &str) {
+    rewrite_edited(bytes, out, version, &mut StockEdit::default());
+}
+
+/// What [`rewrite_edited`] changes in the copy.
+#[derive(Default)]
+pub struct StockEdit<'a> {
+    /// Leave the metadata record out.
+    pub drop_metadata: bool,
+    /// Leave the config.json attachment out.
+    pub drop_config: bool,
+    /// Leave the /summary message out.
+    pub drop_summary: bool,
+    /// Change a message's header (by topic); called for every message.
+    pub header: Option<&'a mut dyn FnMut(&str, &mut mcap::records::MessageHeader)>,
+}
+
+/// [`rewrite_with_stock_writer`] with `edit`'s changes.
+pub fn rewrite_edited(
+    bytes: &[u8],
+    out: &std::path::Path,
+    version: &str,
+    edit: &mut StockEdit<'_>,
+) {
     use std::collections::BTreeMap;
     let file = std::fs::File::create(out).unwrap();
     let mut w = mcap::WriteOptions::new()
@@ -241,13 +264,21 @@ pub fn rewrite_with_stock_writer(bytes: &[u8], out: &std::path::Path, version: &
         .create(std::io::BufWriter::new(file))
         .unwrap();
     let summary = mcap::read::Summary::read(bytes).unwrap().unwrap();
-    for m in &summary.metadata_indexes {
+    for m in summary
+        .metadata_indexes
+        .iter()
+        .filter(|_| !edit.drop_metadata)
+    {
         let mut meta = mcap::read::metadata(bytes, m).unwrap();
         meta.metadata
             .insert("format_version".into(), version.into());
         w.write_metadata(&meta).unwrap();
     }
-    for a in &summary.attachment_indexes {
+    for a in summary
+        .attachment_indexes
+        .iter()
+        .filter(|a| !(edit.drop_config && a.name == "config.json"))
+    {
         w.attach(&mcap::read::attachment(bytes, a).unwrap())
             .unwrap();
     }
@@ -280,12 +311,18 @@ pub fn rewrite_with_stock_writer(bytes: &[u8], out: &std::path::Path, version: &
             v["format_version"] = version.parse::<u64>().unwrap().into();
             m.data = serde_json::to_vec(&v).unwrap().into();
         }
-        let header = mcap::records::MessageHeader {
+        if edit.drop_summary && m.channel.topic == "/summary" {
+            continue;
+        }
+        let mut header = mcap::records::MessageHeader {
             channel_id: ids[&m.channel.id],
             sequence: m.sequence,
             log_time: m.log_time,
             publish_time: m.publish_time,
         };
+        if let Some(f) = edit.header.as_mut() {
+            f(&m.channel.topic, &mut header);
+        }
         w.write_to_known_channel(&header, &m.data).unwrap();
     }
     w.finish().unwrap();
