@@ -215,6 +215,56 @@ def test_the_package_installs_with_pip_and_its_console_script_runs(tmp_path, sma
     assert str(tmp_path / "venv") in where and steps == "51"
 
 
+def _pins(lines) -> dict:
+    out = {}
+    for line in lines:
+        line = line.split("#")[0].strip()
+        if "==" in line:
+            name, version = line.split("==")
+            out[name.strip().lower()] = version.strip()
+    return out
+
+
+def test_the_packages_pins_are_the_requirements(tmp_path):
+    """pyproject.toml's dependencies and extras pin exactly what
+    scripts/requirements.txt pins (the suite's venv is made from the latter,
+    so the package is tested with the versions it declares)."""
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    declared = project["dependencies"] + [d for extra in project["optional-dependencies"].values() for d in extra]
+    assert all("==" in d for d in declared), declared
+    pins = _pins(declared)
+    required = _pins((ROOT / "scripts" / "requirements.txt").read_text().splitlines())
+    assert {k: required.get(k) for k in pins} == pins
+
+
+@pytest.mark.skipif(os.environ.get("LANDING_TEST_ONLINE", "0") != "1",
+                    reason="needs PyPI: scripts/test sets LANDING_TEST_ONLINE=1 (0 to run offline)")
+def test_one_pip_install_from_the_repository_into_a_fresh_venv(tmp_path, small_archive):
+    """What the README says, literally: a fresh venv, `pip install` of the
+    repository (dependencies from PyPI at their pins), then the console
+    script and the reader from that venv alone."""
+    venv = tmp_path / "fresh"
+    subprocess.run([sys.executable, "-m", "venv", venv], check=True)
+    python = venv / "bin" / "python"
+    out = subprocess.run([python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", ROOT],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    help_ = subprocess.run([venv / "bin" / "landing-replay", "--help"], capture_output=True, text=True, cwd=tmp_path)
+    assert help_.returncode == 0 and "--compare" in help_.stdout, help_.stderr
+    code = ("import importlib.metadata as m, sys, landing_replay; a = landing_replay.read_archive(sys.argv[1]); "
+            "print(len(a.field('/loads', 'fd_over_f0'))); "
+            "print(' '.join(f'{d}=={m.version(d)}' for d in ('numpy', 'pyarrow', 'zstandard', 'rerun-sdk')))")
+    got = subprocess.run([python, "-c", code, small_archive], capture_output=True, text=True, cwd=tmp_path)
+    assert got.returncode == 0, got.stderr
+    steps, versions = got.stdout.strip().splitlines()
+    assert steps == "51"
+    project = (ROOT / "pyproject.toml").read_text()
+    for pin in versions.split():
+        assert f'"{pin}"' in project, pin
+
+
 def test_replay_without_its_dependencies_says_how_to_install_them(tmp_path, small_archive):
     python = _bare_venv(tmp_path / "bare", see_test_venv=False)
     out = subprocess.run([ROOT / "scripts" / "replay", small_archive], capture_output=True, text=True,
