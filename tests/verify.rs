@@ -380,3 +380,47 @@ fn what_is_not_a_landing_fsi_archive_is_refused_with_exit_2() {
         );
     }
 }
+
+/// A finished file (footer and magic at its end) whose second chunk claims
+/// 2^62 bytes: the streaming readers call it damaged, not cut short by a
+/// killed run (diff once refused it as "truncated"), and verify names the
+/// framing alone, not the /mesh and /summary it could not reach.
+#[test]
+fn a_finished_file_with_a_broken_length_is_damaged_not_cut() {
+    let (path, bytes) = good();
+    let recs = records(bytes);
+    let (second, _, _) = *recs.iter().filter(|r| r.1 == 0x06).nth(1).unwrap();
+    let mut b = bytes.clone();
+    b[second + 1..second + 9].copy_from_slice(&(1u64 << 62).to_le_bytes());
+    let bad = write("broken-length.mcap", &b);
+    let err = ArchiveReader::open(&bad)
+        .expect("its summary is whole")
+        .messages()
+        .find_map(Result::err)
+        .expect("an error");
+    let text = err.to_string();
+    assert!(
+        matches!(err, landing_fsi::archive::ArchiveError::Corrupt(..))
+            && text.contains("claims 4611686018427387904 bytes")
+            && text.contains("damaged, not cut"),
+        "{text}"
+    );
+    let streamed = landing_fsi::archive::ArchiveStream::open(&bad)
+        .unwrap()
+        .find_map(Result::err)
+        .unwrap();
+    assert!(
+        matches!(streamed, landing_fsi::archive::ArchiveError::Corrupt(..)),
+        "{streamed}"
+    );
+    let o = bin().arg("diff").arg(path).arg(&bad).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.lines().count() == 1 && stderr.contains("damaged") && !stderr.contains("truncated"),
+        "{stderr}"
+    );
+    let v = verify(&bad);
+    assert_eq!(v.problem_count, 1, "{v}");
+    assert!(v.problems[0].place == "record framing", "{v}");
+}

@@ -383,7 +383,8 @@ impl ArchiveReader {
     /// Every message in file (= time) order, chunk CRCs checked.
     /// Streams chunk by chunk; memory stays bounded by one chunk.
     pub fn messages(&self) -> Box<dyn Iterator<Item = Result<ArchivedMessage, ArchiveError>> + '_> {
-        Box::new(ArchiveStream::new(&self.map[..], &self.path))
+        // Opened through its summary: the file is finished.
+        Box::new(ArchiveStream::new(&self.map[..], &self.path).finished(true))
     }
 }
 

@@ -48,16 +48,44 @@ pub struct ArchiveStream<R: Read> {
     pending: Option<ArchivedMessage>,
     messages: usize,
     done: bool,
+    /// The source ends with a footer and the magic: a record running past
+    /// its end is damage, not a cut.
+    finished: bool,
+}
+
+/// Whether the last bytes of a file are a Footer record and the magic.
+pub(crate) fn ends_with_footer(tail: &[u8]) -> bool {
+    const FOOTER: usize = RECORD_HEAD + 20;
+    let n = tail.len();
+    n >= FOOTER + MAGIC.len()
+        && &tail[n - MAGIC.len()..] == MAGIC
+        && tail[n - MAGIC.len() - FOOTER] == op::FOOTER
+        && tail[n - MAGIC.len() - FOOTER + 1..n - MAGIC.len() - FOOTER + RECORD_HEAD]
+            == 20u64.to_le_bytes()
 }
 
 impl ArchiveStream<BufReader<File>> {
     /// Stream the file at `path`.
     pub fn open(path: &Path) -> Result<Self, ArchiveError> {
-        let file = File::open(path).map_err(|e| ArchiveError::Unreadable(path.to_path_buf(), e))?;
-        Ok(ArchiveStream::new(
-            BufReader::with_capacity(READ_BUFFER, file),
-            path,
-        ))
+        use std::io::{Seek, SeekFrom};
+        let unreadable = |e| ArchiveError::Unreadable(path.to_path_buf(), e);
+        let mut file = File::open(path).map_err(unreadable)?;
+        let size = file.metadata().map_err(unreadable)?.len();
+        let tail_len = (RECORD_HEAD + 20 + MAGIC.len()) as u64;
+        let mut tail = Vec::new();
+        if size >= tail_len {
+            file.seek(SeekFrom::Start(size - tail_len))
+                .map_err(unreadable)?;
+            (&mut file)
+                .take(tail_len)
+                .read_to_end(&mut tail)
+                .map_err(unreadable)?;
+            file.seek(SeekFrom::Start(0)).map_err(unreadable)?;
+        }
+        Ok(
+            ArchiveStream::new(BufReader::with_capacity(READ_BUFFER, file), path)
+                .finished(ends_with_footer(&tail)),
+        )
     }
 }
 
@@ -77,7 +105,16 @@ impl<R: Read> ArchiveStream<R> {
             pending: None,
             messages: 0,
             done: false,
+            finished: false,
         }
+    }
+
+    /// Say whether the source ends with its footer (a finished file): then
+    /// a record that runs past the end is reported as damage, not as the
+    /// cut of a killed run.
+    pub fn finished(mut self, finished: bool) -> Self {
+        self.finished = finished;
+        self
     }
 
     /// The file (or the name given to the source).
@@ -94,7 +131,15 @@ impl<R: Read> ArchiveStream<R> {
         ArchiveError::Corrupt(self.path.clone(), d.to_string())
     }
 
-    fn truncated(&self) -> ArchiveError {
+    /// The source ended inside the record at `at` (or before a record):
+    /// the cut of a killed run, or damage in a finished file.
+    fn truncated(&self, at: u64, what: String) -> ArchiveError {
+        if self.finished {
+            return self.corrupt(McapDamage::new(
+                at,
+                format!("{what}, though the file ends with its footer: damaged, not cut"),
+            ));
+        }
         ArchiveError::Truncated {
             path: self.path.clone(),
             messages: self.messages,
@@ -170,7 +215,7 @@ impl<R: Read> ArchiveStream<R> {
             let mut head = [0u8; RECORD_HEAD];
             if !self.read_exact_or_end(&mut head)? {
                 // A finished file ends with its footer; anything else was cut.
-                return Err(self.truncated());
+                return Err(self.truncated(at, "the records run to the end of the file".into()));
             }
             let opcode = head[0];
             let len = u64::from_le_bytes(head[1..].try_into().expect("8 bytes"));
@@ -179,7 +224,13 @@ impl<R: Read> ArchiveStream<R> {
             self.position += got;
             if got < len {
                 self.body = body;
-                return Err(self.truncated());
+                return Err(self.truncated(
+                    at,
+                    format!(
+                        "{} record claims {len} bytes, only {got} remain",
+                        mr::op_name(opcode)
+                    ),
+                ));
             }
             let r = RawRecord {
                 offset: at,

@@ -343,7 +343,11 @@ pub fn verify(path: &Path) -> VerifyReport {
     }
 
     // What landing-fsi adds.
-    landing_checks(&pass, &mut report);
+    // What is missing can be told only of what was read: past a break in
+    // the framing nothing is, and an unreadable chunk hides its messages.
+    let read_through = data_end.is_some();
+    let all_chunks = pass.chunks.iter().all(|c| c.readable);
+    landing_checks(&pass, read_through, read_through && all_chunks, &mut report);
     report.chunks = pass.chunks.len() as u64;
     report.chunks_readable = pass.chunks.iter().filter(|c| c.readable).count() as u64;
     report.steps_readable = pass.steps.len() as u64;
@@ -1013,14 +1017,19 @@ fn check_summary(
     }
 }
 
-/// Metadata, config.json, /mesh, /summary.
-fn landing_checks(pass: &Pass, report: &mut VerifyReport) {
+/// Metadata, config.json, /mesh, /summary. A record or message not found
+/// is a problem only where the pass read everything that could hold it:
+/// `records` the data section's records to its end, `messages` every chunk
+/// too (otherwise the damage already named is why it was not found).
+fn landing_checks(pass: &Pass, records: bool, messages: bool, report: &mut VerifyReport) {
     let Some(meta) = &pass.metadata else {
-        report.problem(
-            None,
-            "metadata",
-            format!("no \"{METADATA_NAME}\" metadata record"),
-        );
+        if records {
+            report.problem(
+                None,
+                "metadata",
+                format!("no \"{METADATA_NAME}\" metadata record"),
+            );
+        }
         return;
     };
     match check_format_version(meta.get("format_version").map(String::as_str)) {
@@ -1045,6 +1054,7 @@ fn landing_checks(pass: &Pass, report: &mut VerifyReport) {
         .filter(|a| a.2 == CONFIG_ATTACHMENT)
         .collect();
     match configs.as_slice() {
+        [] if !records => {}
         [] => report.problem(None, CONFIG_ATTACHMENT, "no such attachment"),
         [a] => match meta.get("config_sha256") {
             Some(h) if *h == a.4 => {}
@@ -1057,11 +1067,11 @@ fn landing_checks(pass: &Pass, report: &mut VerifyReport) {
         },
         _ => report.problem(None, CONFIG_ATTACHMENT, "attached more than once"),
     }
-    if !pass.mesh_seen {
+    if !pass.mesh_seen && messages {
         report.problem(None, "/mesh", "no /mesh message");
     }
     match pass.summary_messages.as_slice() {
-        [] if report.finished => report.problem(
+        [] if report.finished && messages => report.problem(
             None,
             "/summary",
             "a finished file without a /summary message",
