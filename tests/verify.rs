@@ -297,7 +297,7 @@ fn indexes_sizes_times_and_required_parts_are_checked() {
     fix_data_crc(&mut b);
     let p = problems(&write("message-index.mcap", &b));
     assert!(
-        p.contains(&format!("message index of channel")) && p.contains("does not match the chunk"),
+        p.contains("message index of channel") && p.contains("does not match the chunk"),
         "{p}"
     );
     // A chunk index's end time changed (summary CRC made right).

@@ -236,6 +236,9 @@ pub fn rewrite_with_stock_writer(bytes: &[u8], out: &std::path::Path, version: &
     rewrite_edited(bytes, out, version, &mut StockEdit::default());
 }
 
+/// A change to a message's header, given its topic.
+pub type HeaderEdit<'a> = dyn FnMut(&str, &mut mcap::records::MessageHeader) + 'a;
+
 /// What [`rewrite_edited`] changes in the copy.
 #[derive(Default)]
 pub struct StockEdit<'a> {
@@ -246,7 +249,7 @@ pub struct StockEdit<'a> {
     /// Leave the /summary message out.
     pub drop_summary: bool,
     /// Change a message's header (by topic); called for every message.
-    pub header: Option<&'a mut dyn FnMut(&str, &mut mcap::records::MessageHeader)>,
+    pub header: Option<&'a mut HeaderEdit<'a>>,
 }
 
 /// [`rewrite_with_stock_writer`] with `edit`'s changes.
