@@ -317,6 +317,11 @@ fn read_all(path: &Path, original: &Path) {
             }
         }
     }
+    // What `info` and `reproduce` read of a cut file, and the sweep's
+    // check of whose run an unfinished archive is.
+    if let Ok(r) = landing_fsi::archive::recover(path) {
+        let _ = serde_json::to_string(&r).unwrap();
+    }
     if let Ok(s) = ArchiveStream::open(path) {
         for m in s {
             if m.is_err() {
@@ -334,9 +339,32 @@ fn read_all(path: &Path, original: &Path) {
 fn every_reader_survives_every_damaged_variant() {
     let _lock = MEASURE.lock().unwrap_or_else(|e| e.into_inner());
     let (path, bytes) = original();
-    let variants = variants(bytes, 0x005e_ed15);
+    survive_every_variant(path, bytes, 0x005e_ed15, "variants");
+}
+
+/// The same run rewritten by the stock `mcap` writer (its own chunking,
+/// channels in the chunks, message indexes) as format versions 1 and 2:
+/// the readers' paths for older archives and another writer's layout.
+#[test]
+fn every_reader_survives_damaged_older_versions_by_another_writer() {
+    let _lock = MEASURE.lock().unwrap_or_else(|e| e.into_inner());
+    let (path, bytes) = original();
+    for (version, seed) in [("1", 0x0001_0ff1), ("2", 0x0002_0ff2)] {
+        let stock = path.with_file_name(format!("stock-v{version}.mcap"));
+        common::rewrite_with_stock_writer(bytes, &stock, version);
+        assert_eq!(verify(&stock).verdict, Verdict::Whole);
+        let stock_bytes = std::fs::read(&stock).unwrap();
+        survive_every_variant(&stock, &stock_bytes, seed, &format!("variants-v{version}"));
+    }
+}
+
+/// Every variant of `bytes` (the file at `path`) through every reader: no
+/// panic, no allocation beyond what the file justifies, and verify finds
+/// the damage.
+fn survive_every_variant(path: &Path, bytes: &[u8], seed: u64, folder: &str) {
+    let variants = variants(bytes, seed);
     assert!(variants.len() >= 500, "{} variants", variants.len());
-    let dir = path.parent().unwrap().join("variants");
+    let dir = path.parent().unwrap().join(folder);
     std::fs::create_dir_all(&dir).unwrap();
     // What the file can justify: a chunk's records decompressed, a few
     // buffers of the file's size. Anything near the 2^40-byte lengths
@@ -359,7 +387,7 @@ fn every_reader_survives_every_damaged_variant() {
             ));
         }
         verdicts[verify(&p).verdict.exit_code() as usize] += 1;
-        if b != bytes && verify(&p).verdict == Verdict::Whole {
+        if b.as_slice() != bytes && verify(&p).verdict == Verdict::Whole {
             // Some damage is invisible (a byte of padding nobody reads, a
             // flipped bit in a CRC-less place): list it to be judged.
             failures.push(format!("{what}: verify calls the damaged file whole"));
@@ -375,7 +403,8 @@ fn every_reader_survives_every_damaged_variant() {
     // verify finds the damage in all but a few (and says "not an archive"
     // only for the ones cut before the header or with it destroyed).
     eprintln!(
-        "verify verdicts over {} variants: whole {}, problems {}, not an archive {}",
+        "{}: verify verdicts over {} variants: whole {}, problems {}, not an archive {}",
+        path.display(),
         variants.len(),
         verdicts[0],
         verdicts[1],
@@ -431,4 +460,80 @@ fn the_binary_gives_one_line_and_exit_0_1_or_2_on_a_sample() {
         }
         let _ = std::fs::remove_file(&p);
     }
+}
+
+/// The sweep's skip check on a damaged archive in its folder: the case is
+/// skipped only when its results read back as the undamaged file's, run
+/// again when the file is its own unfinished attempt, and otherwise fails
+/// with one line naming the file; never a panic or an allocation beyond
+/// the file.
+#[test]
+fn the_sweeps_skip_check_on_damaged_archives() {
+    let _lock = MEASURE.lock().unwrap_or_else(|e| e.into_inner());
+    let (path, _) = original();
+    let dir = path.parent().unwrap().join("sweep");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut config = common::small();
+    config.water.free_surface_elements_per_side = 20;
+    config.time.end = 0.05;
+    let spec = serde_json::json!({
+        "base": config,
+        "cases": [{ "name": "c", "set": {} }],
+    });
+    let file = path.parent().unwrap().join("sweep.json");
+    std::fs::write(&file, spec.to_string()).unwrap();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let first = landing_fsi::sweep::run(&file, &dir, 1, false, &stop).expect("sweep");
+    assert_eq!(first[0].status, landing_fsi::sweep::Status::Completed);
+    let archive = dir.join("c.mcap");
+    let bytes = std::fs::read(&archive).unwrap();
+    let variants = variants(&bytes, 0x5eeb);
+    let mut rng = Rng(11);
+    let justified = 64 * bytes.len() + (1 << 20);
+    let mut seen = std::collections::BTreeMap::new();
+    let mut failures = Vec::new();
+    for _ in 0..80 {
+        let (what, b) = &variants[rng.below(variants.len())];
+        std::fs::write(&archive, b).unwrap();
+        LARGEST.store(0, Ordering::Relaxed);
+        let outcome =
+            std::panic::catch_unwind(|| landing_fsi::sweep::run(&file, &dir, 1, false, &stop));
+        let largest = LARGEST.load(Ordering::Relaxed);
+        // A re-run allocates for its own model; the bound is the reading's.
+        let Ok(Ok(index)) = outcome else {
+            failures.push(format!("{what}: the sweep panicked or failed: {outcome:?}"));
+            continue;
+        };
+        let e = &index[0];
+        *seen.entry(format!("{:?}", e.status)).or_insert(0) += 1;
+        match e.status {
+            landing_fsi::sweep::Status::Failed => {
+                let err = e.error.as_deref().unwrap_or("");
+                if err.lines().count() != 1 || !err.contains("c.mcap") {
+                    failures.push(format!(
+                        "{what}: failed without one line naming the file: {err}"
+                    ));
+                }
+            }
+            landing_fsi::sweep::Status::Skipped => {
+                // Skipped: its results were read back from the damaged file
+                // (damage the readers do not use, e.g. the data section's
+                // copy of a schema): they must be the undamaged file's.
+                if largest > justified {
+                    failures.push(format!("{what}: allocated {largest} bytes"));
+                }
+                if e.peaks != first[0].peaks || e.spectra != first[0].spectra {
+                    failures.push(format!("{what}: skipped with other results"));
+                }
+            }
+            landing_fsi::sweep::Status::Completed => {
+                // Run again: the file was this case's unfinished attempt.
+                if !matches!(verify(&archive).verdict, Verdict::Whole) {
+                    failures.push(format!("{what}: re-run left an archive verify refuses"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    eprintln!("sweep outcomes over 80 damaged archives: {seen:?}");
 }

@@ -95,7 +95,7 @@ fn the_stock_writers_copy_verifies_whole_in_both_format_versions() {
     let (path, bytes) = good();
     for version in ["1", "2", "3"] {
         let out = temp(&format!("stock-v{version}.mcap"));
-        rewrite_with_stock_writer(bytes, &out, version);
+        common::rewrite_with_stock_writer(bytes, &out, version);
         let v = verify(&out);
         assert_eq!(v.verdict, Verdict::Whole, "v{version}: {v}");
         assert_eq!(v.format_version, Some(version.parse().unwrap()));
@@ -108,72 +108,13 @@ fn the_stock_writers_copy_verifies_whole_in_both_format_versions() {
         );
     }
     let out = temp("stock-v4.mcap");
-    rewrite_with_stock_writer(bytes, &out, "4");
+    common::rewrite_with_stock_writer(bytes, &out, "4");
     assert!(problems(&out).contains("format version 4; this build reads 1, 2 and 3"));
     let e = ArchiveReader::open(&out).err().unwrap().to_string();
     assert!(
         e.contains("incompatible") && e.contains("format version 4"),
         "{e}"
     );
-}
-
-fn rewrite_with_stock_writer(bytes: &[u8], out: &Path, version: &str) {
-    use std::collections::BTreeMap;
-    let file = std::fs::File::create(out).unwrap();
-    let mut w = mcap::WriteOptions::new()
-        .profile("landing-fsi")
-        .chunk_size(Some(64 * 1024))
-        .create(std::io::BufWriter::new(file))
-        .unwrap();
-    let summary = mcap::read::Summary::read(bytes).unwrap().unwrap();
-    for m in &summary.metadata_indexes {
-        let mut meta = mcap::read::metadata(bytes, m).unwrap();
-        meta.metadata
-            .insert("format_version".into(), version.into());
-        w.write_metadata(&meta).unwrap();
-    }
-    for a in &summary.attachment_indexes {
-        w.attach(&mcap::read::attachment(bytes, a).unwrap())
-            .unwrap();
-    }
-    let mut ids = BTreeMap::new();
-    for m in mcap::MessageStream::new(bytes).unwrap() {
-        let mut m = m.unwrap();
-        if let std::collections::btree_map::Entry::Vacant(slot) = ids.entry(m.channel.id) {
-            let s = m.channel.schema.as_ref().unwrap();
-            let mut data = s.data.to_vec();
-            if m.channel.topic == "/mesh" {
-                // The schema of /mesh names its format version.
-                let mut schema: serde_json::Value = serde_json::from_slice(&data).unwrap();
-                schema["properties"]["format_version"]["const"] =
-                    version.parse::<u64>().unwrap().into();
-                data = serde_json::to_vec(&schema).unwrap();
-            }
-            let sid = w.add_schema(&s.name, &s.encoding, &data).unwrap();
-            let cid = w
-                .add_channel(
-                    sid,
-                    &m.channel.topic,
-                    &m.channel.message_encoding,
-                    &BTreeMap::new(),
-                )
-                .unwrap();
-            slot.insert(cid);
-        }
-        if m.channel.topic == "/mesh" {
-            let mut v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-            v["format_version"] = version.parse::<u64>().unwrap().into();
-            m.data = serde_json::to_vec(&v).unwrap().into();
-        }
-        let header = mcap::records::MessageHeader {
-            channel_id: ids[&m.channel.id],
-            sequence: m.sequence,
-            log_time: m.log_time,
-            publish_time: m.publish_time,
-        };
-        w.write_to_known_channel(&header, &m.data).unwrap();
-    }
-    w.finish().unwrap();
 }
 
 #[test]
@@ -275,6 +216,109 @@ fn each_kind_of_damage_is_named_with_where() {
     assert_eq!(o.status.code(), Some(1));
 }
 
+/// What the damage test above does not reach: the checks of the indexes,
+/// the decompressed size, log times, and what a landing-fsi archive must
+/// hold (metadata, config.json, /summary). Each copy is otherwise whole
+/// (written by the stock writer, or its CRCs made right), so the problem
+/// named is the one made.
+#[test]
+fn indexes_sizes_times_and_required_parts_are_checked() {
+    let (_, bytes) = good();
+    let stock = |name: &str, edit: &mut common::StockEdit<'_>| {
+        let p = temp(name);
+        common::rewrite_edited(bytes, &p, "3", edit);
+        problems(&p)
+    };
+    let p = stock(
+        "no-metadata.mcap",
+        &mut common::StockEdit {
+            drop_metadata: true,
+            ..Default::default()
+        },
+    );
+    assert!(p.contains("no \"landing-fsi\" metadata record"), "{p}");
+    let p = stock(
+        "no-config.mcap",
+        &mut common::StockEdit {
+            drop_config: true,
+            ..Default::default()
+        },
+    );
+    assert!(p.contains("config.json: no such attachment"), "{p}");
+    let p = stock(
+        "no-summary.mcap",
+        &mut common::StockEdit {
+            drop_summary: true,
+            ..Default::default()
+        },
+    );
+    assert!(
+        p.contains("/summary: a finished file without a /summary message"),
+        "{p}"
+    );
+    // The 10th /gear message logged 1 ns after its step: not step × Δt;
+    // the 20th logged at 0: time goes back.
+    let mut n = 0;
+    let mut shift = |topic: &str, h: &mut mcap::records::MessageHeader| {
+        if topic == "/gear" {
+            n += 1;
+            if n == 10 {
+                h.log_time += 1;
+            } else if n == 20 {
+                h.log_time = 0;
+            }
+        }
+    };
+    let p = stock(
+        "times.mcap",
+        &mut common::StockEdit {
+            header: Some(&mut shift),
+            ..Default::default()
+        },
+    );
+    assert!(
+        p.contains("log time is not step") && p.contains("log time goes back"),
+        "{p}"
+    );
+
+    let recs = records(bytes);
+    let n = bytes.len();
+    let footer = n - 8 - 29;
+    let fix_summary_crc = |b: &mut [u8]| {
+        let start = u64::from_le_bytes(b[footer + 9..footer + 17].try_into().unwrap()) as usize;
+        let crc = crc32fast::hash(&b[start..footer + 25]);
+        b[footer + 25..footer + 29].copy_from_slice(&crc.to_le_bytes());
+    };
+    // A message index entry's offset moved (data CRC made right).
+    let (mi, _, _) = *recs.iter().find(|r| r.1 == 0x07).unwrap();
+    let mut b = bytes.clone();
+    // body: channel id (2), entries length (4), then (log time 8, offset 8).
+    b[mi + 9 + 2 + 4 + 8] ^= 1;
+    fix_data_crc(&mut b);
+    let p = problems(&write("message-index.mcap", &b));
+    assert!(
+        p.contains("message index of channel") && p.contains("does not match the chunk"),
+        "{p}"
+    );
+    // A chunk index's end time changed (summary CRC made right).
+    let (ci, _, _) = *recs.iter().find(|r| r.1 == 0x08).unwrap();
+    let mut b = bytes.clone();
+    b[ci + 9 + 8] ^= 1; // message end time
+    fix_summary_crc(&mut b);
+    let p = problems(&write("chunk-index.mcap", &b));
+    assert!(
+        p.contains("chunk index 1") && p.contains("does not match its chunk"),
+        "{p}"
+    );
+    // A chunk's declared uncompressed size one more (data CRC made right).
+    let chunk = recs.iter().find(|r| r.1 == 0x06).unwrap().0;
+    let mut b = bytes.clone();
+    b[chunk + 9 + 16] = b[chunk + 9 + 16].wrapping_add(1);
+    fix_data_crc(&mut b);
+    let p = problems(&write("chunk-size.mcap", &b));
+    assert!(p.contains("chunk 1") && p.contains("header says"), "{p}");
+}
+
 /// The stock writer's copy of `bytes` with its first chunk's records
 /// changed by `f` (same length), compressed again to the same compressed
 /// length (padded with a skippable zstd frame) and the chunk CRC and data
@@ -282,7 +326,7 @@ fn each_kind_of_damage_is_named_with_where() {
 /// the messages themselves can object.
 fn recompress_first_chunk(bytes: &[u8], f: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
     let out = temp("recompress.mcap");
-    rewrite_with_stock_writer(bytes, &out, "1");
+    common::rewrite_with_stock_writer(bytes, &out, "1");
     let stock = std::fs::read(&out).unwrap();
     let recs = records(&stock);
     let (at, _, _) = *recs.iter().find(|r| r.1 == 0x06).unwrap();
@@ -335,4 +379,48 @@ fn what_is_not_a_landing_fsi_archive_is_refused_with_exit_2() {
             "{stderr}"
         );
     }
+}
+
+/// A finished file (footer and magic at its end) whose second chunk claims
+/// 2^62 bytes: the streaming readers call it damaged, not cut short by a
+/// killed run (diff once refused it as "truncated"), and verify names the
+/// framing alone, not the /mesh and /summary it could not reach.
+#[test]
+fn a_finished_file_with_a_broken_length_is_damaged_not_cut() {
+    let (path, bytes) = good();
+    let recs = records(bytes);
+    let (second, _, _) = *recs.iter().filter(|r| r.1 == 0x06).nth(1).unwrap();
+    let mut b = bytes.clone();
+    b[second + 1..second + 9].copy_from_slice(&(1u64 << 62).to_le_bytes());
+    let bad = write("broken-length.mcap", &b);
+    let err = ArchiveReader::open(&bad)
+        .expect("its summary is whole")
+        .messages()
+        .find_map(Result::err)
+        .expect("an error");
+    let text = err.to_string();
+    assert!(
+        matches!(err, landing_fsi::archive::ArchiveError::Corrupt(..))
+            && text.contains("claims 4611686018427387904 bytes")
+            && text.contains("damaged, not cut"),
+        "{text}"
+    );
+    let streamed = landing_fsi::archive::ArchiveStream::open(&bad)
+        .unwrap()
+        .find_map(Result::err)
+        .unwrap();
+    assert!(
+        matches!(streamed, landing_fsi::archive::ArchiveError::Corrupt(..)),
+        "{streamed}"
+    );
+    let o = bin().arg("diff").arg(path).arg(&bad).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.lines().count() == 1 && stderr.contains("damaged") && !stderr.contains("truncated"),
+        "{stderr}"
+    );
+    let v = verify(&bad);
+    assert_eq!(v.problem_count, 1, "{v}");
+    assert!(v.problems[0].place == "record framing", "{v}");
 }

@@ -215,6 +215,56 @@ def test_the_package_installs_with_pip_and_its_console_script_runs(tmp_path, sma
     assert str(tmp_path / "venv") in where and steps == "51"
 
 
+def _pins(lines) -> dict:
+    out = {}
+    for line in lines:
+        line = line.split("#")[0].strip()
+        if "==" in line:
+            name, version = line.split("==")
+            out[name.strip().lower()] = version.strip()
+    return out
+
+
+def test_the_packages_pins_are_the_requirements(tmp_path):
+    """pyproject.toml's dependencies and extras pin exactly what
+    scripts/requirements.txt pins (the suite's venv is made from the latter,
+    so the package is tested with the versions it declares)."""
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    declared = project["dependencies"] + [d for extra in project["optional-dependencies"].values() for d in extra]
+    assert all("==" in d for d in declared), declared
+    pins = _pins(declared)
+    required = _pins((ROOT / "scripts" / "requirements.txt").read_text().splitlines())
+    assert {k: required.get(k) for k in pins} == pins
+
+
+@pytest.mark.skipif(os.environ.get("LANDING_TEST_ONLINE", "0") != "1",
+                    reason="needs PyPI: scripts/test sets LANDING_TEST_ONLINE=1 (0 to run offline)")
+def test_one_pip_install_from_the_repository_into_a_fresh_venv(tmp_path, small_archive):
+    """What the README says, literally: a fresh venv, `pip install` of the
+    repository (dependencies from PyPI at their pins), then the console
+    script and the reader from that venv alone."""
+    venv = tmp_path / "fresh"
+    subprocess.run([sys.executable, "-m", "venv", venv], check=True)
+    python = venv / "bin" / "python"
+    out = subprocess.run([python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", ROOT],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    help_ = subprocess.run([venv / "bin" / "landing-replay", "--help"], capture_output=True, text=True, cwd=tmp_path)
+    assert help_.returncode == 0 and "--compare" in help_.stdout, help_.stderr
+    code = ("import importlib.metadata as m, sys, landing_replay; a = landing_replay.read_archive(sys.argv[1]); "
+            "print(len(a.field('/loads', 'fd_over_f0'))); "
+            "print(' '.join(f'{d}=={m.version(d)}' for d in ('numpy', 'pyarrow', 'zstandard', 'rerun-sdk')))")
+    got = subprocess.run([python, "-c", code, small_archive], capture_output=True, text=True, cwd=tmp_path)
+    assert got.returncode == 0, got.stderr
+    steps, versions = got.stdout.strip().splitlines()
+    assert steps == "51"
+    project = (ROOT / "pyproject.toml").read_text()
+    for pin in versions.split():
+        assert f'"{pin}"' in project, pin
+
+
 def test_replay_without_its_dependencies_says_how_to_install_them(tmp_path, small_archive):
     python = _bare_venv(tmp_path / "bare", see_test_venv=False)
     out = subprocess.run([ROOT / "scripts" / "replay", small_archive], capture_output=True, text=True,
@@ -295,3 +345,45 @@ def test_figures_refuse_a_bad_or_partial_archive_in_one_line(binary, small_archi
         assert out.returncode == 2, out.stderr
         lines = out.stderr.strip().splitlines()
         assert len(lines) == 1 and str(bad) in lines[0] and words in lines[0], out.stderr
+
+
+def test_a_message_nested_past_the_parser_is_one_line(small_archive, tmp_path):
+    """A /loads message that is 100 000 '[' (JSON nested deeper than Python's
+    parser recurses), written by the stock writer: read_archive and the
+    replay's reader refuse it in one line naming the file, not with a
+    RecursionError."""
+    from mcap.writer import Writer
+
+    from landing_replay import archive
+
+    bad = tmp_path / "deep.mcap"
+    with open(small_archive, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        md = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+        att = list(reader.iter_attachments())
+        msgs = list(reader.iter_messages())
+    with open(bad, "wb") as out:
+        w = Writer(out)
+        w.start(profile="landing-fsi", library="test")
+        ids = {}
+        for cid, c in summary.channels.items():
+            s = summary.schemas[c.schema_id]
+            ids[cid] = w.register_channel(c.topic, c.message_encoding, w.register_schema(s.name, s.encoding, s.data))
+        for name, values in md.items():
+            w.add_metadata(name, values)
+        for a in att:
+            w.add_attachment(a.create_time, a.log_time, a.name, a.media_type, a.data)
+        deep = False
+        for _, c, m in msgs:
+            data = m.data
+            if c.topic == "/loads" and not deep:
+                data, deep = b"[" * 100_000, True
+            w.add_message(ids[c.id], m.log_time, data, m.publish_time)
+        w.finish()
+    with pytest.raises(ArchiveError) as e:
+        read_archive(bad).field("/loads", "fd_over_f0")
+    assert str(bad) in str(e.value) and "not JSON" in str(e.value) and "\n" not in str(e.value)
+    with pytest.raises(ArchiveError) as e:
+        archive.read(str(bad))
+    assert str(bad) in str(e.value) and "\n" not in str(e.value)
