@@ -528,8 +528,15 @@ pub struct Envelope {
     pub units: Vec<UnitEnvelope>,
 }
 
+/// The beams of [`Envelope::extremes`], in its order (each beam's
+/// [`QUANTITIES`] in order, each with [`EXTREME_KINDS`]).
+pub const EXTREME_BEAMS: [&str; 2] = ["floating", "landing"];
+
+/// The kinds of [`Envelope::extremes`], in its order.
+pub const EXTREME_KINDS: [&str; 2] = ["max", "min"];
+
 /// Quantities of an envelope with their units, in [`SectionEnvelope::quantities`] order.
-const QUANTITIES: [(&str, &str); 4] = [
+pub const QUANTITIES: [(&str, &str); 4] = [
     ("w", "m"),
     ("moment", "N"),
     ("shear", "N/m"),
@@ -593,15 +600,15 @@ impl Envelope {
     pub fn extremes(&self) -> Vec<Extreme> {
         let beams: [(&'static str, Vec<&SectionEnvelope>); 2] = [
             (
-                "floating",
+                EXTREME_BEAMS[0],
                 vec![&self.floating_points, &self.floating_centres],
             ),
-            ("landing", vec![&self.landing_points]),
+            (EXTREME_BEAMS[1], vec![&self.landing_points]),
         ];
         let mut out = Vec::new();
         for (beam, sections) in beams {
             for (q, (quantity, unit)) in QUANTITIES.into_iter().enumerate() {
-                for kind in ["max", "min"] {
+                for kind in EXTREME_KINDS {
                     // (value, t, x) of the most extreme, earliest on ties.
                     let mut best: Option<(f64, f64, f64)> = None;
                     for s in &sections {

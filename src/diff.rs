@@ -297,6 +297,10 @@ pub struct Extreme {
     /// The gear unit the value belongs to (per-unit arrays and lists), by
     /// its /mesh name.
     pub unit: Option<String>,
+    /// For a value in one of /summary's lists, what that entry is: the
+    /// headline series of a peak (`p_mid_over_p0`), or the beam, quantity
+    /// and kind of a design extreme (`floating moment max`).
+    pub entry: Option<String>,
     /// Log time (s).
     pub t: f64,
     /// Value in the first file.
@@ -310,17 +314,35 @@ pub struct Extreme {
 impl Extreme {
     /// The field with its position, e.g. `/pressure.total[3] (X = -2.5 m)`.
     pub fn place(&self) -> String {
-        place(&self.field, self.position, self.unit.as_deref())
+        place(
+            &self.field,
+            self.position,
+            self.unit.as_deref(),
+            self.entry.as_deref(),
+        )
     }
 }
 
-/// A field with its position and gear unit, e.g. `/gear.unit_force[1] (unit nose)`.
-fn place(field: &str, position: Option<Position>, unit: Option<&str>) -> String {
-    match (position, unit) {
-        (Some(p), Some(u)) => format!("{field} ({p}; unit {u})"),
-        (Some(p), None) => format!("{field} ({p})"),
-        (None, Some(u)) => format!("{field} (unit {u})"),
-        (None, None) => field.to_string(),
+/// A field with its position, gear unit and /summary entry, e.g.
+/// `/gear.unit_force[1] (unit nose)`, `/summary.peaks[1].value (p_mid_over_p0)`.
+fn place(
+    field: &str,
+    position: Option<Position>,
+    unit: Option<&str>,
+    entry: Option<&str>,
+) -> String {
+    let parts: Vec<String> = [
+        position.map(|p| p.to_string()),
+        unit.map(|u| format!("unit {u}")),
+        entry.map(str::to_string),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if parts.is_empty() {
+        field.to_string()
+    } else {
+        format!("{field} ({})", parts.join("; "))
     }
 }
 
@@ -359,6 +381,9 @@ pub struct Location {
     pub position: Option<Position>,
     /// The gear unit the value belongs to, by name.
     pub unit: Option<String>,
+    /// What the /summary list entry holding the value is (see
+    /// [`Extreme::entry`]).
+    pub entry: Option<String>,
     /// What differs.
     pub kind: DiffKind,
     /// The first file's value (for a shape change, its length).
@@ -1003,6 +1028,7 @@ impl<'v> Walker<'_, 'v> {
                 field: self.path(),
                 position: None,
                 unit: None,
+                entry: None,
                 kind,
                 a: a(),
                 b: b(),
@@ -1168,6 +1194,7 @@ impl<'v> Walker<'_, 'v> {
             field: format_path(topic, segs),
             position: None,
             unit: None,
+            entry: None,
             t,
             a,
             b,
@@ -1431,6 +1458,14 @@ fn compare<R: Read, S: Read>(
             }
         }
     }
+    for t in &mut topics {
+        for e in [&mut t.max_abs, &mut t.worst].into_iter().flatten() {
+            e.entry = summary_entry(&e.field);
+        }
+        if let Some(l) = &mut t.first_over {
+            l.entry = summary_entry(&l.field);
+        }
+    }
 
     let format_changes: Vec<FormatChange> = topics
         .iter()
@@ -1494,6 +1529,29 @@ fn worst_of(topics: &[TopicDiff]) -> Option<Extreme> {
             }
         })
         .cloned()
+}
+
+/// What the entry of a /summary list holding `field` is: the headline
+/// series of `/summary.peaks[i]` (HISTORY_COLUMNS after `t` and
+/// `x_contact`, the order every format version writes, later versions
+/// appending), or the beam, quantity and kind of `/summary.design_extremes[i]`
+/// (floating then landing, each quantity's max then min).
+fn summary_entry(field: &str) -> Option<String> {
+    let index = |rest: &str| -> Option<usize> { rest[..rest.find(']')?].parse().ok() };
+    if let Some(rest) = field.strip_prefix("/summary.peaks[") {
+        let i = index(rest)?;
+        return crate::observe::HISTORY_COLUMNS
+            .get(2 + i)
+            .map(|s| s.to_string());
+    }
+    // Every archived step fills all of them (both beams have positions).
+    use crate::design::{EXTREME_BEAMS, EXTREME_KINDS, QUANTITIES};
+    let i = index(field.strip_prefix("/summary.design_extremes[")?)?;
+    let per_beam = QUANTITIES.len() * EXTREME_KINDS.len();
+    let beam = EXTREME_BEAMS.get(i / per_beam)?;
+    let quantity = QUANTITIES[(i % per_beam) / EXTREME_KINDS.len()].0;
+    let kind = EXTREME_KINDS[i % EXTREME_KINDS.len()];
+    Some(format!("{beam} {quantity} {kind}"))
 }
 
 /// Coordinates of the values of the beam and free-surface arrays, from
@@ -1601,7 +1659,17 @@ impl Positions {
             | "/landing_beam.w_ddot"
             | "/landing_beam.moment"
             | "/landing_beam.shear" => ("x", &self.landing_points),
-            _ => return None,
+            // /summary's design envelopes (format 2 on): per output position,
+            // e.g. `/summary.design_envelope.floating_centres.moment.max[3]`.
+            _ => match name
+                .strip_prefix("/summary.design_envelope.")
+                .and_then(|r| r.split_once('.'))
+            {
+                Some(("floating_points", _)) => ("X", &self.floating_points),
+                Some(("floating_centres", _)) => ("X", &self.interface),
+                Some(("landing_points", _)) => ("x", &self.landing_points),
+                _ => return None,
+            },
         };
         let m = *along.get(i)?;
         m.is_finite().then_some(Position { axis, m })
@@ -1774,7 +1842,7 @@ fn verdict(r: &DiffReport) -> String {
                         s,
                         ", first at t = {} s: {}",
                         l.t,
-                        place(&l.field, l.position, l.unit.as_deref())
+                        place(&l.field, l.position, l.unit.as_deref(), l.entry.as_deref())
                     );
                 }
                 why.push(s);
@@ -2046,7 +2114,7 @@ fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
             f,
             "    first over tolerance at t = {} s: {} ({what}A {}, B {})",
             l.t,
-            place(&l.field, l.position, l.unit.as_deref()),
+            place(&l.field, l.position, l.unit.as_deref(), l.entry.as_deref()),
             l.a,
             l.b
         )?;
@@ -2208,12 +2276,24 @@ mod tests {
         assert_eq!(at("/modal.q[0]"), None);
         assert_eq!(at("/pressure.total[2]"), None);
         assert_eq!(
-            place("/pressure.total[1]", p.of("/pressure.total[1]"), None),
+            place("/pressure.total[1]", p.of("/pressure.total[1]"), None, None),
             "/pressure.total[1] (X = 0.5 m)"
         );
         assert_eq!(at("/floating_beam.moment_points[1]"), Some(("X", 0.25)));
         assert_eq!(at("/floating_beam.shear_centres[1]"), Some(("X", 0.5)));
         assert_eq!(at("/landing_beam.moment[1]"), Some(("x", 0.5)));
+        // /summary's design envelopes lie on the same positions.
+        let env = |f: &str| at(&format!("/summary.design_envelope.{f}"));
+        assert_eq!(env("floating_centres.moment.max[1]"), Some(("X", 0.5)));
+        assert_eq!(
+            env("floating_centres.acceleration.t_min[0]"),
+            Some(("X", -0.5))
+        );
+        assert_eq!(env("floating_points.w.min[1]"), Some(("X", 0.25)));
+        assert_eq!(env("floating_points.x[0]"), Some(("X", 0.0)));
+        assert_eq!(env("landing_points.shear.t_max[0]"), Some(("x", -0.5)));
+        assert_eq!(env("landing_points.moment.max[2]"), None);
+        assert_eq!(at("/summary.peaks[1].value"), None);
     }
 
     /// Per-unit values are named by their unit, from /mesh's `gear_units`.
@@ -2241,8 +2321,62 @@ mod tests {
         assert_eq!(unit("/gear.force"), None);
         assert_eq!(unit("/pressure.total[1]"), None);
         assert_eq!(
-            place("/gear.unit_force[1]", None, Some("nose")),
+            place("/gear.unit_force[1]", None, Some("nose"), None),
             "/gear.unit_force[1] (unit nose)"
+        );
+    }
+
+    /// The entries of /summary's lists are named: a peak by its headline
+    /// series, a design extreme by its beam, quantity and kind (against
+    /// archived lists: `tests/diff.rs`).
+    #[test]
+    fn summary_list_entries_are_named() {
+        assert_eq!(
+            summary_entry("/summary.peaks[0].value").as_deref(),
+            Some("floating_w_mid_over_d")
+        );
+        assert_eq!(
+            summary_entry("/summary.peaks[1].t").as_deref(),
+            Some("p_mid_over_p0")
+        );
+        assert_eq!(
+            summary_entry("/summary.peaks[7].value").as_deref(),
+            Some("landing_a_mid_over_g")
+        );
+        assert_eq!(summary_entry("/summary.peaks[8].value"), None);
+        assert_eq!(summary_entry("/summary.gear_units[0].peak_force"), None);
+        assert_eq!(summary_entry("/pressure.total[1]"), None);
+        let names = [
+            "floating w max",
+            "floating w min",
+            "floating moment max",
+            "floating moment min",
+            "floating shear max",
+            "floating shear min",
+            "floating acceleration max",
+            "floating acceleration min",
+            "landing w max",
+            "landing w min",
+            "landing moment max",
+            "landing moment min",
+            "landing shear max",
+            "landing shear min",
+            "landing acceleration max",
+            "landing acceleration min",
+        ];
+        for (i, name) in names.iter().enumerate() {
+            let field = format!("/summary.design_extremes[{i}].value");
+            assert_eq!(summary_entry(&field).as_deref(), Some(*name));
+        }
+        assert_eq!(summary_entry("/summary.design_extremes[16].x"), None);
+        assert_eq!(
+            place(
+                "/summary.peaks[1].value",
+                None,
+                None,
+                summary_entry("/summary.peaks[1].value").as_deref()
+            ),
+            "/summary.peaks[1].value (p_mid_over_p0)"
         );
     }
 

@@ -602,9 +602,9 @@ fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
                 );
             }
             println!();
-            print_design_extremes(s);
-            print_gear_units(s);
-            print_unit_envelopes(s);
+            print_design_extremes(s, dt);
+            print_gear_units(s, dt);
+            print_unit_envelopes(s, dt);
             let peaks = s["peaks"].as_array().map(Vec::as_slice).unwrap_or_default();
             if !peaks.is_empty() {
                 println!("peaks     (largest magnitude, paper scales)");
@@ -783,7 +783,7 @@ fn info_truncated(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
 /// The overall extremes of the design quantities in /summary (format
 /// version 2 on; nothing for older archives), one line per quantity.
 /// Each gear unit's peak force and first touchdown (format 2).
-fn print_gear_units(summary: &serde_json::Value) {
+fn print_gear_units(summary: &serde_json::Value, dt: f64) {
     let Some(units) = summary["gear_units"].as_array() else {
         return;
     };
@@ -797,14 +797,14 @@ fn print_gear_units(summary: &serde_json::Value) {
             "  {:<12} peak force {:>12.5e} N/m at t = {} s, {first}",
             u["name"].as_str().unwrap_or("?"),
             u["peak_force"].as_f64().unwrap_or(f64::NAN),
-            u["peak_force_t"]
+            time_of(u["peak_force_t"].as_f64().unwrap_or(f64::NAN), dt)
         );
     }
 }
 
 /// Each gear unit's design envelopes (format 3): the largest and smallest
 /// of every quantity under it, when and where on the deck.
-fn print_unit_envelopes(summary: &serde_json::Value) {
+fn print_unit_envelopes(summary: &serde_json::Value, dt: f64) {
     let Some(units) = summary["gear_unit_envelopes"].as_array() else {
         return;
     };
@@ -826,20 +826,20 @@ fn print_unit_envelopes(summary: &serde_json::Value) {
                 _ => "landing moment",
             };
             println!(
-                "  {:<12} {label:<14} max {:>12.5e} {unit} at X = {:.3} m, t = {:.3} s; min {:>12.5e} {unit} at X = {:.3} m, t = {:.3} s",
+                "  {:<12} {label:<14} max {:>12.5e} {unit} at X = {:.3} m, t = {} s; min {:>12.5e} {unit} at X = {:.3} m, t = {} s",
                 if i == 0 { name } else { "" },
                 get("max"),
                 get("x_max"),
-                get("t_max"),
+                time_of(get("t_max"), dt),
                 get("min"),
                 get("x_min"),
-                get("t_min"),
+                time_of(get("t_min"), dt),
             );
         }
     }
 }
 
-fn print_design_extremes(summary: &serde_json::Value) {
+fn print_design_extremes(summary: &serde_json::Value, dt: f64) {
     let Some(list) = summary["design_extremes"].as_array() else {
         return;
     };
@@ -858,11 +858,11 @@ fn print_design_extremes(summary: &serde_json::Value) {
             };
             let show = |e: &serde_json::Value| {
                 format!(
-                    "{:>12.5e} {} at x = {:.3} m, t = {:.3} s",
+                    "{:>12.5e} {} at x = {:.3} m, t = {} s",
                     e["value"].as_f64().unwrap_or(f64::NAN),
                     e["unit"].as_str().unwrap_or("?"),
                     e["x"].as_f64().unwrap_or(f64::NAN),
-                    e["t"].as_f64().unwrap_or(f64::NAN)
+                    time_of(e["t"].as_f64().unwrap_or(f64::NAN), dt)
                 )
             };
             println!(
@@ -1012,7 +1012,7 @@ fn simulate(
                 .map_err(|e| Failure::Input(format!("error: {e:#}")))?,
         )
     };
-    let mut progress = Progress::new(model.steps(), args.quiet);
+    let mut progress = Progress::new(model.steps(), config.time.step, args.quiet);
     let mut peaks = Peaks::default();
     let mut sinks: Vec<&mut dyn Observer> = vec![&mut progress, &mut peaks];
     if let Some(c) = csv.as_mut() {
@@ -1023,8 +1023,9 @@ fn simulate(
     }
     let mut sim = Simulation::new(&model);
     let end = sim.run(&mut Fanout(sinks), &stop)?;
+    let dt = config.time.step;
     if !args.quiet {
-        println!("{end}");
+        println!("{}", end.describe(dt));
         for (name, value, t) in &peaks.peaks {
             println!(
                 "  peak {name:<24} {value:>12.5} at t = {} s",
@@ -1037,12 +1038,15 @@ fn simulate(
     }
     Ok(match end {
         RunEnd::Completed { .. } => ExitCode::SUCCESS,
-        RunEnd::Interrupted { .. } => {
-            eprintln!("interrupted: the archive and history hold every step done");
+        RunEnd::Interrupted { steps } => {
+            eprintln!(
+                "interrupted at step {steps} (t = {} s): the archive and history hold every step done",
+                time_text(steps as u64, dt)
+            );
             ExitCode::from(EXIT_INTERRUPTED)
         }
-        RunEnd::Diverged { step, cause } => {
-            eprintln!("error: the run diverged at step {step}: {cause}");
+        end @ RunEnd::Diverged { .. } => {
+            eprintln!("error: the run {}", end.describe(dt));
             ExitCode::from(EXIT_DIVERGED)
         }
     })
@@ -1052,13 +1056,14 @@ fn simulate(
 /// second, and never when stderr is not a terminal or under `--quiet`.
 struct Progress {
     bar: ProgressBar,
+    dt: f64,
     start: Instant,
     shown: bool,
     enabled: bool,
 }
 
 impl Progress {
-    fn new(steps: usize, quiet: bool) -> Progress {
+    fn new(steps: usize, dt: f64, quiet: bool) -> Progress {
         let bar = ProgressBar::with_draw_target(Some(steps as u64), ProgressDrawTarget::hidden());
         bar.set_style(
             ProgressStyle::with_template(
@@ -1069,6 +1074,7 @@ impl Progress {
         );
         Progress {
             bar,
+            dt,
             start: Instant::now(),
             shown: false,
             enabled: !quiet && std::io::stderr().is_terminal(),
@@ -1087,7 +1093,8 @@ impl Observer for Progress {
         }
         self.bar.set_position(frame.obs.step as u64);
         if self.shown {
-            self.bar.set_message(format!("{:.3}", frame.obs.t));
+            self.bar
+                .set_message(time_text(frame.obs.step as u64, self.dt));
         }
         Ok(())
     }

@@ -253,6 +253,30 @@ pub enum RunEnd {
     },
 }
 
+impl RunEnd {
+    /// How the run ended with the time reached, from the step number to
+    /// Δt's precision ([`time_text`]): `interrupted after 882 steps
+    /// (t = 4.410 s)`, `diverged at step 12 (t = 0.060 s): …`.
+    pub fn describe(&self, dt: f64) -> String {
+        match self {
+            RunEnd::Completed { steps } => {
+                format!(
+                    "completed ({steps} steps, t = {} s)",
+                    time_text(*steps as u64, dt)
+                )
+            }
+            RunEnd::Interrupted { steps } => format!(
+                "interrupted after {steps} steps (t = {} s)",
+                time_text(*steps as u64, dt)
+            ),
+            RunEnd::Diverged { step, cause } => format!(
+                "diverged at step {step} (t = {} s): {cause}",
+                time_text(*step as u64, dt)
+            ),
+        }
+    }
+}
+
 impl fmt::Display for RunEnd {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -563,5 +587,21 @@ mod tests {
         assert_eq!(time_text(7, 1.0), "7");
         assert_eq!(step_decimals(1e-5), 5);
         assert_eq!(time_of(2.5250000000000004, 0.005), "2.525");
+        assert_eq!(
+            RunEnd::Interrupted { steps: 505 }.describe(0.005),
+            "interrupted after 505 steps (t = 2.525 s)"
+        );
+        assert_eq!(
+            RunEnd::Diverged {
+                step: 1699,
+                cause: "x".into()
+            }
+            .describe(0.005),
+            "diverged at step 1699 (t = 8.495 s): x"
+        );
+        assert_eq!(
+            RunEnd::Completed { steps: 3 }.describe(0.0025),
+            "completed (3 steps, t = 0.0075 s)"
+        );
     }
 }

@@ -466,7 +466,7 @@ fn run_case(
         let mut w = ArchiveWriter::create(&path, &model, options, true)?;
         match Simulation::new(&model).run(&mut w, stop)? {
             RunEnd::Completed { .. } => Ok(Status::Completed),
-            end => bail!("{end}"),
+            end => bail!("{}", end.describe(config.time.step)),
         }
     })();
     match result {
@@ -756,7 +756,7 @@ pub fn index_from(
             let mut entry = blank_entry(case);
             let path = dir.join(&entry.archive);
             let result = (|| -> anyhow::Result<Status> {
-                let (_, hash) = resolve(doc)?;
+                let (config, hash) = resolve(doc)?;
                 entry.config_sha256 = Some(hash.clone());
                 let record = records
                     .get(&case.name)
@@ -769,7 +769,7 @@ pub fn index_from(
                     Status::Skipped => Ok(Status::Skipped),
                     Status::Completed => match archived_end(&path, &hash)? {
                         RunEnd::Completed { .. } => Ok(Status::Completed),
-                        end => bail!("{end}"),
+                        end => bail!("{}", end.describe(config.time.step)),
                     },
                 }
             })();

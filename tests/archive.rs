@@ -516,6 +516,50 @@ fn killed_run_leaves_streamable_chunks() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("cut off"));
 }
 
+/// Every time `info` prints is a step's, step × Δt to Δt's decimals: with
+/// Δt = 0.0025 s each `t = …` has four decimals (topics, the end, design
+/// extremes, each gear unit's peak force and its envelopes, the peaks),
+/// never `{:.3}`'s rounding or a float's noise (`2.5250000000000004`).
+/// Only the estimated first touchdown, which falls between steps, has
+/// more (six), and `time.end` is shown as configured.
+#[test]
+fn info_prints_times_from_the_step() {
+    let mut c = small();
+    c.time.step = 0.0025;
+    c.time.end = 0.1;
+    let path = temp("info-times.mcap");
+    archive(&c, &path, &ArchiveOptions::default());
+    let o = bin()
+        .args(["info", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    let mut seen = 0;
+    for (i, _) in text.match_indices("t = ") {
+        let rest = &text[i + 4..];
+        let number: String = rest
+            .chars()
+            .take_while(|ch| ch.is_ascii_digit() || *ch == '.' || *ch == '-')
+            .collect();
+        let decimals = number.split_once('.').map_or(0, |(_, f)| f.len());
+        if text[..i].ends_with("touchdown at ") {
+            assert_eq!(decimals, 6, "{number} in\n{text}");
+        } else if text[..i].ends_with("run to ") {
+            assert_eq!(number, "0.1", "time.end as configured");
+        } else {
+            assert_eq!(decimals, 4, "t = {number} in\n{text}");
+            let t: f64 = number.parse().unwrap();
+            let step = (t / c.time.step).round();
+            assert!((step * c.time.step - t).abs() < 1e-12, "{number}");
+        }
+        seen += 1;
+    }
+    // Topics (9), the end, 16 extremes, the unit's peak and its 12 envelope
+    // times, 8 peaks.
+    assert!(seen >= 9 + 1 + 16 + 1 + 12 + 8, "{seen} times in\n{text}");
+}
+
 /// `info` on missing, non-MCAP, foreign-MCAP and cut files: exit 2 and one
 /// line naming the file and what is wrong; on a good archive, the build,
 /// config, topics with counts and time range, and how the run ended.

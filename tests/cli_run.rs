@@ -126,7 +126,10 @@ fn run_prints_a_summary_of_peaks() {
         .expect("run");
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("completed (100 steps)"), "{text}");
+    assert!(
+        text.contains("completed (100 steps, t = 0.500 s)"),
+        "{text}"
+    );
     for name in &HISTORY_COLUMNS[2..] {
         assert!(
             text.contains(&format!("peak {name}")),
@@ -158,7 +161,7 @@ fn blow_up_stops_with_step_and_cause() {
     assert_eq!(out.status.code(), Some(3));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("diverged at step 1") && err.contains("not finite"),
+        err.contains("diverged at step 1 (t = 0.005 s): ") && err.contains("not finite"),
         "{err}"
     );
     let text = std::fs::read_to_string(&csv).expect("csv");
@@ -210,6 +213,14 @@ fn interrupt_leaves_a_complete_history() {
     let text = std::fs::read_to_string(&csv).expect("csv");
     let rows: Vec<&str> = text.lines().skip(1).collect();
     assert!(rows.len() > 100 && rows.len() < c.steps());
+    // The message names the last step and its time, as the CSV's last row.
+    let err = String::from_utf8_lossy(&out.stderr);
+    let last = rows.len() - 1;
+    let t = rows[last].split(',').next().unwrap();
+    assert!(
+        err.contains(&format!("interrupted at step {last} (t = {t} s)")),
+        "{err}"
+    );
     for (k, r) in rows.iter().enumerate() {
         let v: Vec<f64> = r.split(',').map(|x| x.parse().expect("float")).collect();
         assert_eq!(v.len(), 10);

@@ -1023,3 +1023,72 @@ fn diff_names_the_gear_unit_of_a_per_unit_value() {
     println!("{named} places named by their unit");
     assert!(named > 0, "no unit value among the places reported");
 }
+
+/// /summary's values are placed and named as the per-step ones are: an
+/// envelope value (`design_envelope.floating_centres.moment.max[3]`) by its
+/// position from /mesh, a peak by its headline series and a design extreme
+/// by its beam, quantity and kind, each checked against the archived
+/// /summary itself (its `series`, `beam`, `quantity`, `kind`).
+#[test]
+fn summary_values_are_placed_and_named() {
+    let a = archive(&small(), "summary-a.mcap");
+    let mut c = small();
+    c.gear.single_mut().unwrap().damping *= 1.1;
+    let b = archive(&c, "summary-b.mcap");
+    let (code, r) = diff_json(&a, &b, &["--topics", "summary"]);
+    assert_eq!(code, 1, "{}", r["verdict"]);
+    let mb = by_topic(&b);
+    let (mesh, summary) = (&mb["/mesh"][0].1, &mb["/summary"][0].1);
+    let index = |rest: &str| -> usize { rest[..rest.find(']').unwrap()].parse().unwrap() };
+    let centre = |i: usize| {
+        let e = mesh["interface"][i].as_u64().unwrap() as usize;
+        0.5 * (mesh["start_x"][e].as_f64().unwrap() + mesh["end_x"][e].as_f64().unwrap())
+    };
+    let t = topic(&r, "/summary");
+    let mut seen = 0;
+    for e in [&t["max_abs"], &t["worst"], &t["first_over"]] {
+        let field = e["field"].as_str().expect("a field");
+        if let Some(rest) = field.strip_prefix("/summary.peaks[") {
+            assert_eq!(e["entry"], summary["peaks"][index(rest)]["series"], "{e}");
+        } else if let Some(rest) = field.strip_prefix("/summary.design_extremes[") {
+            let x = &summary["design_extremes"][index(rest)];
+            let name = format!(
+                "{} {} {}",
+                x["beam"].as_str().unwrap(),
+                x["quantity"].as_str().unwrap(),
+                x["kind"].as_str().unwrap()
+            );
+            assert_eq!(e["entry"].as_str(), Some(name.as_str()), "{e}");
+        } else if let Some(rest) = field.strip_prefix("/summary.design_envelope.") {
+            let (section, rest) = rest.split_once('.').unwrap();
+            let i = index(rest.rsplit_once('[').unwrap().1);
+            let (axis, m) = match section {
+                "floating_centres" => ("X", centre(i)),
+                "floating_points" => ("X", mesh["floating_points"][i].as_f64().unwrap()),
+                _ => ("x", mesh["landing_points"][i].as_f64().unwrap()),
+            };
+            assert_eq!(e["position"]["axis"], axis, "{e}");
+            assert_eq!(e["position"]["m"].as_f64(), Some(m), "{e}");
+            // The section's own positions are the same numbers.
+            let own = summary["design_envelope"][section]["x"][i]
+                .as_f64()
+                .unwrap();
+            assert!((own - m).abs() < 1e-9, "{e}: the section's x is {own}");
+        } else {
+            continue;
+        }
+        seen += 1;
+    }
+    assert!(seen > 0, "none of {t} in /summary's lists");
+    // The text names them as --json does.
+    let out = text(&diff(&a, &b, &["--topics", "summary"]));
+    for e in [&t["max_abs"], &t["worst"], &t["first_over"]] {
+        let field = e["field"].as_str().unwrap();
+        let named = match (e["entry"].as_str(), e["position"]["m"].as_f64()) {
+            (Some(entry), _) => format!("{field} ({entry})"),
+            (None, Some(_)) => format!("{field} ({} = ", e["position"]["axis"].as_str().unwrap()),
+            (None, None) => field.to_string(),
+        };
+        assert!(out.contains(&named), "{named} not in\n{out}");
+    }
+}

@@ -136,7 +136,7 @@ def test_a_failing_case_is_recorded_and_the_others_finish(six):
     assert ix["sunk"]["status"] == "failed"
     assert "floating_beam.draft = -0.05" in ix["sunk"]["error"]
     assert ix["blowup"]["status"] == "failed"
-    assert ix["blowup"]["error"].startswith("diverged at step 1: ")
+    assert ix["blowup"]["error"].startswith("diverged at step 1 (t = ")
     assert ix["blowup"]["peaks"] == {}
     for name in ("base", "stiff", "damping=5000.0", "damping=10000.0"):
         assert ix[name]["status"] == "completed" and ix[name]["error"] is None
