@@ -1761,11 +1761,36 @@ fn state_of<'m>(
     states.get_mut(topic).expect("just inserted")
 }
 
+/// Times as the report prints them: to the decimals of the finer Δt of
+/// the two files (`0.250`, as `info` and the CSV print them), from the
+/// integer nanoseconds of the log times; shortest form where no Δt is
+/// known.
+#[derive(Clone, Copy)]
+struct TimeFormat(Option<usize>);
+
+impl TimeFormat {
+    fn of(r: &DiffReport) -> TimeFormat {
+        let d = |dt: f64| (dt.is_finite() && dt > 0.0).then(|| crate::observe::step_decimals(dt));
+        TimeFormat(match (d(r.a.dt), d(r.b.dt)) {
+            (Some(x), Some(y)) => Some(x.max(y)),
+            (x, y) => x.or(y),
+        })
+    }
+
+    fn t(self, t: f64) -> String {
+        match self.0 {
+            Some(d) if t.is_finite() => format!("{t:.d$}"),
+            _ => t.to_string(),
+        }
+    }
+}
+
 fn plural(n: u64, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
 fn verdict(r: &DiffReport) -> String {
+    let tf = TimeFormat::of(r);
     let compared: u64 = r.topics.iter().map(|t| t.compared).sum();
     let topics = r
         .topics
@@ -1825,7 +1850,7 @@ fn verdict(r: &DiffReport) -> String {
                 plural(topics, "topic", "topics"),
             );
             if let Some(w) = &r.worst {
-                let _ = write!(s, "; largest {}", describe(w));
+                let _ = write!(s, "; largest {}", describe(w, tf));
             }
             s + &builds
         }
@@ -1841,14 +1866,14 @@ fn verdict(r: &DiffReport) -> String {
                     let _ = write!(
                         s,
                         ", first at t = {} s: {}",
-                        l.t,
+                        tf.t(l.t),
                         place(&l.field, l.position, l.unit.as_deref(), l.entry.as_deref())
                     );
                 }
                 why.push(s);
             }
             if let Some(w) = r.worst.as_ref().filter(|_| !over.is_empty()) {
-                why.push(format!("worst {}", describe(w)));
+                why.push(format!("worst {}", describe(w, tf)));
             }
             let shapes: Vec<&str> = r
                 .topics
@@ -1904,7 +1929,7 @@ fn fmt_rel(v: f64) -> String {
 }
 
 /// An extreme in words: where, by how much and under which measure.
-fn describe(e: &Extreme) -> String {
+fn describe(e: &Extreme, tf: TimeFormat) -> String {
     let d = (e.a - e.b).abs();
     let how = match e.measure {
         Measure::Absolute => String::new(),
@@ -1918,7 +1943,7 @@ fn describe(e: &Extreme) -> String {
     format!(
         "{} at t = {} s: |a − b| = {d:.3e}{how} (A {:?}, B {:?})",
         e.place(),
-        e.t,
+        tf.t(e.t),
         e.a,
         e.b
     )
@@ -2043,18 +2068,19 @@ impl fmt::Display for DiffReport {
             )?;
         }
         write!(f, "{} common log times compared", t.common)?;
+        let tf = TimeFormat::of(self);
         if let (Some(x), Some(y)) = (t.first_common, t.last_common) {
-            write!(f, " (t = {x} … {y} s)")?;
+            write!(f, " (t = {} … {} s)", tf.t(x), tf.t(y))?;
         }
         writeln!(f, "; {} only in A, {} only in B", t.only_in_a, t.only_in_b)?;
         for td in &self.topics {
-            write_topic(f, td)?;
+            write_topic(f, td, tf)?;
         }
         writeln!(f, "verdict   {}", self.verdict)
     }
 }
 
-fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
+fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff, tf: TimeFormat) -> fmt::Result {
     write!(f, "{:<16}", t.topic)?;
     if t.format_topic() && t.messages_over == 0 {
         return writeln!(
@@ -2074,7 +2100,7 @@ fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
         if s.messages > 0 {
             write!(f, ", {} only in {name}", s.messages)?;
             if let (Some(x), Some(y)) = (s.first, s.last) {
-                write!(f, " (t = {x} … {y} s)")?;
+                write!(f, " (t = {} … {} s)", tf.t(x), tf.t(y))?;
             }
         }
     }
@@ -2092,7 +2118,7 @@ fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
         _ => writeln!(f)?,
     }
     if let Some(e) = &t.max_abs {
-        writeln!(f, "    max abs  {}", describe(e))?;
+        writeln!(f, "    max abs  {}", describe(e, tf))?;
     }
     if let Some(e) = &t.worst {
         let name = if e.value > 1.0 || e.measure == Measure::PeakScaled {
@@ -2100,7 +2126,7 @@ fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
         } else {
             "largest"
         };
-        writeln!(f, "    {name}  {}", describe(e))?;
+        writeln!(f, "    {name}  {}", describe(e, tf))?;
     }
     if let Some(l) = &t.first_over {
         let what = match l.kind {
@@ -2113,7 +2139,7 @@ fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
         writeln!(
             f,
             "    first over tolerance at t = {} s: {} ({what}A {}, B {})",
-            l.t,
+            tf.t(l.t),
             place(&l.field, l.position, l.unit.as_deref(), l.entry.as_deref()),
             l.a,
             l.b
@@ -2127,7 +2153,7 @@ fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
             s.a,
             s.b,
             plural(s.messages, "message", "messages"),
-            s.first
+            tf.t(s.first)
         )?;
     }
     for c in &t.value_changes {
@@ -2137,7 +2163,7 @@ fn write_topic(f: &mut fmt::Formatter<'_>, t: &TopicDiff) -> fmt::Result {
             c.field,
             c.a,
             c.b,
-            c.first,
+            tf.t(c.first),
             plural(c.messages, "message", "messages")
         )?;
     }
@@ -2228,7 +2254,7 @@ mod tests {
             w.value
         );
         assert!(w.value <= 1.0);
-        assert!(describe(&w).contains("× its tolerance"));
+        assert!(describe(&w, TimeFormat(Some(3))).contains("× its tolerance"));
     }
 
     /// Two topics: one exact with a difference (beyond its tolerance

@@ -336,6 +336,9 @@ fn a_halved_step_is_compared_at_the_common_times() {
         "{out}"
     );
     assert!(out.contains("time.step: A 0.005, B 0.0025"), "{out}");
+    // Times to the finer Δt's decimals, as info and the CSV print them.
+    assert!(out.contains("(t = 0.0000 … 0.2500 s)"), "{out}");
+    assert!(out.contains("only in B (t = 0.0025 … 0.2475 s)"), "{out}");
     let (_, r) = diff_json(&a, &b, &[]);
     assert_eq!(r["times"]["common"], 51);
     assert_eq!(r["times"]["only_in_a"], 0);
@@ -371,7 +374,7 @@ fn doubled_interface_elements_are_a_shape_change() {
     let out = text(&o);
     assert!(
         out.contains(
-            "shape    /pressure.total: 40 values in A, 80 in B (51 messages from t = 0 s)"
+            "shape    /pressure.total: 40 values in A, 80 in B (51 messages from t = 0.000 s)"
         ),
         "{out}"
     );
