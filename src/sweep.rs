@@ -697,7 +697,7 @@ fn load(sweep_path: &Path) -> anyhow::Result<(SweepSpec, Vec<(CaseSpec, Value)>)
     let text = std::fs::read_to_string(sweep_path)
         .with_context(|| format!("cannot read {}", sweep_path.display()))?;
     let spec = parse_spec(&text).with_context(|| format!("{}", sweep_path.display()))?;
-    let cases = expand(&spec, sweep_path)?;
+    let cases = expand(&spec, sweep_path).with_context(|| format!("{}", sweep_path.display()))?;
     Ok((spec, cases))
 }
 

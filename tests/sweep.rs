@@ -212,6 +212,12 @@ fn bad_sweeps_are_refused() {
             format!("{err:#}").contains(needle),
             "{err:#} lacks {needle}"
         );
+        // Every one names the sweep file first.
+        assert!(
+            format!("{err:#}").starts_with(&format!("{}: ", file.display())),
+            "{err:#} does not name {}",
+            file.display()
+        );
     }
 }
 
