@@ -166,6 +166,11 @@ pub const ELEMENTS_PER_AIRCRAFT: f64 = 2.0;
 /// usually want 10; the paper's case has 6.8).
 pub const ELEMENTS_PER_WAVE: f64 = 4.0;
 
+/// `output.floating_points` spanning less than this fraction of the
+/// floating beam's length are noted by [`warnings`] (the default points
+/// span all of it).
+pub const POINTS_COVER: f64 = 0.5;
+
 /// What looks implausible in a valid configuration: each [`Warning`] says
 /// what, why it matters and which fields to change. Cheap (no solve).
 ///
@@ -175,8 +180,13 @@ pub const ELEMENTS_PER_WAVE: f64 = 4.0;
 /// - elements longer than 1/[`ELEMENTS_PER_WAVE`] of the wave the moving
 ///   aircraft excites: the deep-water wave whose phase speed is the
 ///   touchdown speed V_X0, λ = 2π V_X0² / g (the 2-D moving-load wave);
+/// - free-surface elements longer than 1/[`ELEMENTS_PER_WAVE`] of the
+///   shortest of the [`radiated_waves`] (the structure's own frequencies
+///   below 1/(2Δt), deep water λ = g/(2π f²));
 /// - beam modes whose (dry) frequencies exceed the Nyquist frequency
 ///   1/(2Δt): how many, which, and what Newmark's rule does to them;
+/// - `output.floating_points` spanning less than [`POINTS_COVER`] of the
+///   floating beam;
 /// - an accelerating roll-out (a_X > 0).
 pub fn warnings(c: &Config) -> Vec<Warning> {
     let mut out = Vec::new();
@@ -230,6 +240,40 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
         }
     }
     let nyquist = 0.5 / c.time.step;
+    let waves = radiated_waves(c);
+    if let Some(shortest) = waves
+        .iter()
+        .min_by(|a, b| a.wavelength.total_cmp(&b.wavelength))
+    {
+        let limit = shortest.wavelength / ELEMENTS_PER_WAVE;
+        if free > limit {
+            let extent = w.free_surface_elements_per_side as f64 * free;
+            let named: Vec<String> = waves
+                .iter()
+                .filter(|r| free > r.wavelength / ELEMENTS_PER_WAVE)
+                .map(|r| {
+                    format!(
+                        "{} m at the {} ({} Hz)",
+                        sig(r.wavelength, 4),
+                        r.source,
+                        sig(r.frequency, 4)
+                    )
+                })
+                .collect();
+            out.push(Warning {
+                kind: "radiated_wave",
+                fields: vec!["water.free_surface_element_length", "water.free_surface_elements_per_side"],
+                message: format!(
+                    "free-surface elements ({} m) are longer than 1/{ELEMENTS_PER_WAVE} of the deep-water waves λ = g/(2π f²) the structure radiates at its own frequencies: {}; waves radiated at such a frequency are not carried by the discrete free surface, so their energy is misrepresented (held near the beam or lost instead of travelling away); to resolve the shortest take water.free_surface_element_length ≤ {} m, and water.free_surface_elements_per_side ≥ {} to keep the free surface's extent of {} m",
+                    fmt_len(free),
+                    named.join(", "),
+                    sig(limit, 4),
+                    (extent / limit).ceil(),
+                    sig(extent, 4)
+                ),
+            });
+        }
+    }
     let two_pi = 2.0 * PI;
     let structure = Structure::new(c);
     for (beam, modes, field, dry) in [
@@ -316,6 +360,30 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
             }
         }
     }
+    if let Some(pts) = c
+        .output
+        .floating_points
+        .as_deref()
+        .filter(|p| !p.is_empty())
+    {
+        let lo = pts.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = pts.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let cover = (hi - lo) / fb.length;
+        if cover < POINTS_COVER {
+            out.push(Warning {
+                kind: "output_points_cover",
+                fields: vec!["output.floating_points", "floating_beam.length"],
+                message: format!(
+                    "output.floating_points span X = {} … {} m, {:.1} % of the {} m floating beam (less than {:.0} %; points written for a shorter beam?): the W histories at points and the section envelopes at points (/floating_beam *_points, /summary floating_points) sample only that part of it; the element-centre series and envelopes still cover the whole beam; spread the points along the beam, or delete output.floating_points for its ends, quarter points and middle",
+                    fmt_len(lo),
+                    fmt_len(hi),
+                    100.0 * cover,
+                    fb.length,
+                    100.0 * POINTS_COVER
+                ),
+            });
+        }
+    }
     if c.touchdown.ax > 0.0 {
         out.push(Warning {
             kind: "accelerating_rollout",
@@ -327,6 +395,60 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
         });
     }
     out
+}
+
+/// A wave the structure radiates at one of its own frequencies.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RadiatedWave {
+    /// Which frequency, in words.
+    pub source: &'static str,
+    /// The frequency f (Hz).
+    pub frequency: f64,
+    /// Its deep-water wavelength g/(2π f²) (m).
+    pub wavelength: f64,
+}
+
+/// The waves the run radiates at the structure's own frequencies that
+/// `check` computes without a solve, those below the Nyquist frequency
+/// 1/(2Δt) only (a frequency above it is not followed by the time step):
+///
+/// - the floating beam's dry hydrostatic heave frequency √(ρg/m_f)/2π,
+///   which is also its rigid pitch frequency (a uniform beam's pitch
+///   stiffness ρgL³/12 and inertia m_f L³/12 have the same ratio); the
+///   water's added mass lowers it (§7.2: 2.23 Hz dry, 2.18 Hz wet), so its
+///   wave is at least this long; balanced (m_f = ρd), λ = 2πd;
+/// - the landing system's first non-zero frequency on its gear over a
+///   rigid deck (§7.2: 4.31 Hz), the frequency of the gear force's
+///   oscillation about its weight.
+///
+/// The landing system's higher modes and the floating beam's bending modes
+/// radiate shorter waves still, but are driven weakly (they are not listed:
+/// the shortest wave here is an upper bound on the shortest the run
+/// radiates).
+pub fn radiated_waves(c: &Config) -> Vec<RadiatedWave> {
+    let g = c.gravity;
+    let nyquist = 0.5 / c.time.step;
+    let heave = (c.water.density * g / c.floating_beam.mass_per_length).sqrt() / (2.0 * PI);
+    let landing = Structure::new(c)
+        .grounded_landing_frequencies()
+        .into_iter()
+        .find(|&f| f > 0.0);
+    [
+        Some((
+            "floating beam's hydrostatic heave and pitch frequency (dry)",
+            heave,
+        )),
+        landing.map(|f| ("landing system's frequency on its gear", f)),
+    ]
+    .into_iter()
+    .flatten()
+    .filter(|&(_, f)| f < nyquist)
+    .map(|(source, f)| RadiatedWave {
+        source,
+        frequency: f,
+        wavelength: g / (2.0 * PI * f * f),
+    })
+    .collect()
 }
 
 /// The zone's report for a resolved configuration (None without a zone).

@@ -1,6 +1,7 @@
 //! `landing-fsi check` warnings (`landing_fsi::check::warnings`): what they
 //! flag, the fields they name, that they do not refuse, that the §7.2
-//! case's only warning is its landing-beam modes above Nyquist, and what
+//! case's warnings are its landing-beam modes above Nyquist and the waves
+//! its structure radiates, shorter than 4 free-surface elements, and what
 //! those modes do to the histories; `check` of a sweep file.
 mod common;
 
@@ -19,12 +20,13 @@ fn kinds(c: &Config) -> Vec<&'static str> {
 /// with β_n l = 4.7300, 7.8532, 10.9956, then (n + ½)π to 1e−6: f > 100 Hz
 /// from β_4 l = 14.137 (100.6 Hz), the config's mode 6 (after heave and
 /// pitch), to mode 16: 11 modes. The floating beam's highest dry mode is
-/// 9.3 Hz: no warning. Nothing else is flagged.
+/// 9.3 Hz: no warning. The only other warning is the waves its structure
+/// radiates, shorter than 4 free-surface elements (below).
 #[test]
-fn the_paper_case_warns_of_its_landing_modes_above_nyquist_only() {
+fn the_paper_case_warns_of_its_landing_modes_above_nyquist_and_radiated_waves() {
     let c = Config::paper();
-    assert_eq!(kinds(&c), ["nyquist_landing"]);
-    let w = &warnings(&c)[0];
+    assert_eq!(kinds(&c), ["radiated_wave", "nyquist_landing"]);
+    let w = &warnings(&c)[1];
     let f = |bl: f64| bl * bl * (200.0f64 / 20.0).sqrt() / (2.0 * PI);
     let roots: Vec<f64> = [4.7300, 7.8532, 10.9956]
         .into_iter()
@@ -52,10 +54,152 @@ fn the_paper_case_warns_of_its_landing_modes_above_nyquist_only() {
     // The fix it names removes it.
     let mut fixed = c.clone();
     fixed.landing_beam.modes = 5;
-    assert!(kinds(&fixed).is_empty());
+    assert_eq!(kinds(&fixed), ["radiated_wave"]);
     let mut fixed = c;
     fixed.time.step = 4.7e-4;
-    assert!(kinds(&fixed).is_empty());
+    assert_eq!(kinds(&fixed), ["radiated_wave"]);
+}
+
+fn valid(c: &Config) -> Config {
+    Config::from_json(&serde_json::to_string(c).unwrap()).expect("valid")
+}
+
+/// The waves the structure radiates at its own frequencies, deep water
+/// λ = g/(2π f²). Hydrostatic heave f = √(ρg/m_f)/2π: for the §7.2 beam
+/// √(1000 · 9.8/50)/2π = 14/2π = 2.22817 Hz, and with m_f = ρd, λ = 2πd
+/// = 0.314159 m exactly (to rounding, 1e-12). The landing system on its
+/// gear: 4.3107 ± 5e-5 Hz (tests/modes.rs), λ = 0.083937 m (± 3e-5
+/// relative from the frequency's tolerance); with the landing beam made
+/// rigid (E_lI_l × 1e6) it is a mass m_l l on the spring k at its middle,
+/// f = √(k/(m_l l))/2π, λ = 2π g m_l l/k = 2π · 9.8 · 20/2e4 = 0.0615752 m
+/// (bending changes it by about k/(m_l l ω₁²) = 2e-7 there: 1e-6).
+#[test]
+fn radiated_waves_have_their_deep_water_lengths() {
+    let c = Config::paper();
+    let r = landing_fsi::check::radiated_waves(&c);
+    assert_eq!(r.len(), 2, "{r:?}");
+    assert!((r[0].frequency - 14.0 / (2.0 * PI)).abs() < 1e-12 * r[0].frequency);
+    assert!((r[0].wavelength - 2.0 * PI * 0.05).abs() < 1e-12, "{r:?}");
+    let expected = 9.8 / (2.0 * PI * 4.3107f64.powi(2));
+    assert!((r[1].wavelength / expected - 1.0).abs() < 3e-5, "{r:?}");
+    assert!(r[1].source.starts_with("landing system"));
+
+    let mut rigid = c.clone();
+    rigid.landing_beam.bending_stiffness *= 1e6;
+    let r = landing_fsi::check::radiated_waves(&valid(&rigid));
+    let lambda = 2.0 * PI * 9.8 * 20.0 / 2e4;
+    assert!(
+        (r[1].wavelength / lambda - 1.0).abs() < 1e-6,
+        "{r:?} vs {lambda}"
+    );
+
+    // The §7.2 warning names both and the element length that resolves
+    // the shortest: 0.083937/4 = 0.02098 m, 375 m / that = 17871 per side.
+    let w = warnings(&c);
+    let rw = w
+        .iter()
+        .find(|w| w.kind == "radiated_wave")
+        .expect("warned");
+    assert_eq!(
+        rw.fields,
+        [
+            "water.free_surface_element_length",
+            "water.free_surface_elements_per_side"
+        ]
+    );
+    for part in [
+        "free-surface elements (0.375 m) are longer than 1/4",
+        "0.3142 m at the floating beam's hydrostatic heave",
+        "0.08394 m at the landing system's frequency on its gear (4.311 Hz)",
+        "energy is misrepresented",
+        "water.free_surface_element_length ≤ 0.02098 m",
+        "water.free_surface_elements_per_side ≥ 17871",
+    ] {
+        assert!(rw.message.contains(part), "{part}: {}", rw.message);
+    }
+}
+
+/// Only frequencies below the Nyquist frequency count: Δt = 0.2 s (2.5
+/// Hz) leaves the heave (2.228 Hz) and drops the landing system (4.31 Hz);
+/// Δt = 0.25 s (2 Hz) leaves neither, and there is no warning.
+#[test]
+fn radiated_waves_stop_at_the_nyquist_frequency() {
+    let mut c = Config::paper();
+    c.time.step = 0.2;
+    let r = landing_fsi::check::radiated_waves(&valid(&c));
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert!((r[0].wavelength - 2.0 * PI * 0.05).abs() < 1e-12);
+    c.time.step = 0.25;
+    let c = valid(&c);
+    assert!(landing_fsi::check::radiated_waves(&c).is_empty());
+    assert!(!kinds(&c).contains(&"radiated_wave"));
+}
+
+/// The threshold, on a case whose shortest radiated wave is the heave's
+/// λ = 2πd = 0.314159 m (a soft gear, k = 200 N/m: the landing system's
+/// frequency falls to about √(k/(m_l l))/2π = 0.5 Hz, a 6 m wave): a free
+/// surface of 0.078 m elements (under λ/4 = 0.0785398 m) gives no warning,
+/// 0.079 m warns and asks for ≤ 0.07854 m.
+#[test]
+fn a_fine_free_surface_carries_the_radiated_waves() {
+    let mut c = Config::paper();
+    c.gear.single_mut().unwrap().stiffness = 200.0;
+    c.water.interface_elements = 200;
+    c.water.free_surface_element_length = Some(0.078);
+    let fine = valid(&c);
+    let r = landing_fsi::check::radiated_waves(&fine);
+    assert!(r[1].wavelength > 5.0, "{r:?}");
+    assert!(
+        !kinds(&fine).contains(&"radiated_wave"),
+        "{:?}",
+        kinds(&fine)
+    );
+    c.water.free_surface_element_length = Some(0.079);
+    let w = warnings(&valid(&c));
+    let rw = w
+        .iter()
+        .find(|w| w.kind == "radiated_wave")
+        .expect("warned");
+    assert!(
+        rw.message.contains("≤ 0.07854 m") && !rw.message.contains("landing system"),
+        "{}",
+        rw.message
+    );
+}
+
+/// Output points written for a 15 m beam on a 60 m one sample its middle
+/// quarter only: warned, naming the fields; the default points (deleted
+/// from the file) span the beam and pass.
+#[test]
+fn output_points_on_part_of_the_beam_are_flagged() {
+    let mut c = Config::paper();
+    c.floating_beam.length = 60.0;
+    c.water.interface_elements = 160;
+    c.output.floating_points = Some(vec![-7.5, -3.75, 0.0, 3.75, 7.5]);
+    let w = warnings(&valid(&c));
+    let p = w
+        .iter()
+        .find(|w| w.kind == "output_points_cover")
+        .expect("warned");
+    assert_eq!(p.fields, ["output.floating_points", "floating_beam.length"]);
+    assert!(
+        p.message.starts_with(
+            "output.floating_points span X = -7.5 … 7.5 m, 25.0 % of the 60 m floating beam"
+        ),
+        "{}",
+        p.message
+    );
+    c.output.floating_points = None;
+    let c = valid(&c);
+    assert_eq!(
+        c.output.floating_points.as_deref(),
+        Some(&[-30.0, -15.0, 0.0, 15.0, 30.0][..])
+    );
+    assert!(!kinds(&c).contains(&"output_points_cover"));
+    // Half the beam is enough.
+    let mut half = c.clone();
+    half.output.floating_points = Some(vec![-15.0, 15.0]);
+    assert!(!kinds(&valid(&half)).contains(&"output_points_cover"));
 }
 
 /// What the warning says the modes do: with Δt = 5 ms the 15th mode
@@ -93,7 +237,10 @@ fn a_floating_beam_in_millimetres_is_flagged() {
             "element_ratio",
             "elements_per_aircraft",
             "elements_per_wave",
-            "nyquist_landing"
+            "radiated_wave",
+            "nyquist_landing",
+            // Config::paper()'s resolved ±7.5 m points kept on a 60 km beam.
+            "output_points_cover"
         ]
     );
     assert!(
@@ -184,8 +331,12 @@ fn check_warns_without_refusing_and_checks_sweep_files() {
         .output()
         .unwrap();
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(
-        v["warnings"][1]["kind"], "accelerating_rollout",
+    assert!(
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w["kind"] == "accelerating_rollout"),
         "{}",
         v["warnings"]
     );
