@@ -587,6 +587,66 @@ impl Config {
         Ok(self)
     }
 
+    /// A resolved configuration as `landing-fsi config` writes it: every
+    /// value, except those equal to a default that follows from other
+    /// fields or from the time scheme, which are left out so that they
+    /// follow an edit of those fields instead of going stale:
+    /// `output.floating_points` (the ends, quarter points and middle of
+    /// `floating_beam.length`), `water.free_surface_element_length` (L/N_S),
+    /// `water.log_kernel_length` (the span), `water.operator` (`fast` where
+    /// it applies, else `dense`), `water.absorbing_zone.strength` (from its
+    /// length) and the scheme's parameters at their defaults
+    /// (`newmark_alpha` 1/4, `newmark_delta` 1/2, `rho_infinity`
+    /// [`DEFAULT_RHO_INFINITY`]), so that `time.scheme` alone switches the
+    /// scheme. Reading it back resolves to `self`.
+    pub fn written(&self) -> Config {
+        let mut c = self.clone();
+        let fb = &c.floating_beam;
+        let half = 0.5 * fb.length;
+        if c.output.floating_points.as_deref()
+            == Some(&[-half, -0.5 * half, 0.0, 0.5 * half, half][..])
+        {
+            c.output.floating_points = None;
+        }
+        let w = &mut c.water;
+        let free_len = w.free_surface_element_length;
+        if free_len == Some(fb.length / w.interface_elements as f64) {
+            w.free_surface_element_length = None;
+        }
+        if let Some(free_len) = free_len {
+            let span = fb.length + 2.0 * w.free_surface_elements_per_side as f64 * free_len;
+            if w.log_kernel_length == Some(span) {
+                w.log_kernel_length = None;
+            }
+        }
+        if let Some(z) = &mut w.absorbing_zone {
+            if z.strength == Some(crate::zone::default_strength(z.length, c.gravity)) {
+                z.strength = None;
+            }
+        }
+        let fast_applies =
+            crate::fast::applicability(&crate::mesh::Mesh::from_config(self)).is_ok();
+        let default_operator = if fast_applies {
+            WaterOperator::Fast
+        } else {
+            WaterOperator::Dense
+        };
+        if c.water.operator == Some(default_operator) {
+            c.water.operator = None;
+        }
+        let tm = &mut c.time;
+        if tm.newmark_alpha == Some(0.25) {
+            tm.newmark_alpha = None;
+        }
+        if tm.newmark_delta == Some(0.5) {
+            tm.newmark_delta = None;
+        }
+        if tm.rho_infinity == Some(DEFAULT_RHO_INFINITY) {
+            tm.rho_infinity = None;
+        }
+        c
+    }
+
     /// Number of time steps (the run ends at the last step ≤ `time.end`).
     pub fn steps(&self) -> usize {
         (self.time.end / self.time.step * (1.0 + 1e-12)).floor() as usize

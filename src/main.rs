@@ -108,6 +108,11 @@ enum Command {
     },
     /// Print a configuration with every default filled in: a new case
     /// (the paper's §7.2 values without its description), or a given file's.
+    /// Defaults that follow from other fields (output points, element and
+    /// kernel lengths, operator, zone strength) or from the time scheme (its
+    /// parameters) are left out where they hold, so that they follow edits:
+    /// a longer beam gets output points along it, and `time.scheme` alone
+    /// switches the scheme.
     /// Its `$schema` is the absolute path of the configuration schema where
     /// one is found, else left out.
     Config {
@@ -228,7 +233,7 @@ fn main() -> ExitCode {
                 c.description = None;
             }
             c.schema = schema_path();
-            let text = serde_json::to_string_pretty(&c).expect("config serialises");
+            let text = serde_json::to_string_pretty(&c.written()).expect("config serialises");
             println!("{text}");
             ExitCode::SUCCESS
         }),

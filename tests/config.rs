@@ -1121,9 +1121,98 @@ fn printed_config_is_valid_against_the_schema() {
         assert!(errors.is_empty(), "{args:?}: {errors:?}");
         let again = Config::from_json(&out.stdout).expect("the printed config reads back");
         assert_eq!(
-            resolved(&again),
+            serde_json::to_value(again.written()).unwrap(),
             doc,
             "{args:?}: printing is not a fixed point"
         );
     }
+}
+
+/// The meaning of a configuration without its words: resolved, with
+/// `description` and `$schema` cleared.
+fn meaning(text: &str) -> Config {
+    let mut c = Config::from_json(text).expect("valid");
+    c.description = None;
+    c.schema = None;
+    c
+}
+
+/// `config` leaves out the defaults that follow from other fields or from
+/// the time scheme, so that a written case follows edits: the new case
+/// resolves to the paper's §7.2 configuration exactly; `time.scheme`
+/// alone switches it to generalized-α (ρ∞ 0.8); a 60 m beam gets output
+/// points at its ends, quarter points and middle (±30, ±15, 0 m), not the
+/// paper's ±7.5 m; values the input sets away from their defaults are kept.
+#[test]
+fn a_written_case_follows_edits() {
+    let out = landing_fsi(&["config"]);
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    let doc: Value = serde_json::from_str(&out.stdout).unwrap();
+    assert_eq!(
+        meaning(&out.stdout),
+        meaning(landing_fsi::config::PAPER_7_2)
+    );
+    for (section, key) in [
+        ("output", "floating_points"),
+        ("time", "newmark_alpha"),
+        ("time", "newmark_delta"),
+        ("water", "free_surface_element_length"),
+        ("water", "operator"),
+    ] {
+        assert!(
+            doc[section].get(key).is_none(),
+            "{section}.{key}: {}",
+            out.stdout
+        );
+    }
+    // The paper's own choice of R0 = 1 m (D11) is not the default span: kept.
+    assert_eq!(doc["water"]["log_kernel_length"], 1.0);
+    assert_eq!(doc["time"]["scheme"], "newmark");
+
+    let mut alpha = doc.clone();
+    alpha["time"]["scheme"] = json!("generalized-alpha");
+    let c = Config::from_json(&alpha.to_string()).expect("switched by time.scheme alone");
+    assert_eq!(
+        c.time.scheme_kind(),
+        landing_fsi::config::TimeSchemeKind::GeneralizedAlpha { rho_infinity: 0.8 }
+    );
+    let mut long = doc.clone();
+    long["floating_beam"]["length"] = json!(60.0);
+    let c = Config::from_json(&long.to_string()).unwrap();
+    assert_eq!(
+        c.output.floating_points.as_deref(),
+        Some(&[-30.0, -15.0, 0.0, 15.0, 30.0][..])
+    );
+    assert_eq!(c.water.free_surface_element_length, Some(1.5));
+
+    // Set away from the defaults: written as given.
+    let mut own: Value = serde_json::from_str(landing_fsi::config::PAPER_7_2).unwrap();
+    own["time"]["newmark_delta"] = json!(0.6);
+    own["time"]["newmark_alpha"] = json!(0.3025);
+    own["output"] = json!({ "floating_points": [-1.0, 0.0, 1.0] });
+    own["water"]["operator"] = json!("dense");
+    own["water"]["free_surface_element_length"] = json!(0.3);
+    own["water"]
+        .as_object_mut()
+        .unwrap()
+        .remove("log_kernel_length");
+    let path =
+        std::env::temp_dir().join(format!("landing-fsi-written-{}.json", std::process::id()));
+    std::fs::write(&path, own.to_string()).unwrap();
+    let out = landing_fsi(&["config", path.to_str().unwrap()]);
+    std::fs::remove_file(&path).ok();
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    let doc: Value = serde_json::from_str(&out.stdout).unwrap();
+    assert_eq!(doc["time"]["newmark_delta"], 0.6);
+    assert_eq!(doc["time"]["newmark_alpha"], 0.3025);
+    assert_eq!(doc["output"]["floating_points"], json!([-1.0, 0.0, 1.0]));
+    assert_eq!(doc["water"]["operator"], "dense");
+    assert_eq!(doc["water"]["free_surface_element_length"], 0.3);
+    // R0 absent: the span (15 + 2 · 1000 · 0.3 = 615 m), derived, left out.
+    assert!(
+        doc["water"].get("log_kernel_length").is_none(),
+        "{}",
+        out.stdout
+    );
+    assert_eq!(meaning(&out.stdout), meaning(&own.to_string()));
 }
