@@ -28,20 +28,27 @@ pub fn spectrum(
         })
         .collect();
     let count = ((hi - lo) / df).floor() as usize + 1;
-    let mut freqs = Vec::with_capacity(count);
-    let mut power = Vec::with_capacity(count);
-    for k in 0..count {
-        let f = lo + k as f64 * df;
-        let w = 2.0 * PI * f;
-        let (mut re, mut im) = (0.0, 0.0);
-        for &(tt, y) in &samples {
-            let (s, c) = (w * tt).sin_cos();
-            re += y * c;
-            im -= y * s;
+    let freqs: Vec<f64> = (0..count).map(|k| lo + k as f64 * df).collect();
+    // Σ y e^{−iωt} for every ω of the grid: per sample, the phasor steps
+    // from one frequency to the next by e^{−i 2π df t} (a complex product
+    // instead of a sine and a cosine), re-seeded exactly every RESEED
+    // frequencies so that the products' round-off stays ~1e-13.
+    const RESEED: usize = 256;
+    let (mut re, mut im) = (vec![0.0; count], vec![0.0; count]);
+    for &(tt, y) in &samples {
+        let (sd, cd) = (2.0 * PI * df * tt).sin_cos();
+        let (mut c, mut s) = (0.0, 0.0);
+        for k in 0..count {
+            if k % RESEED == 0 {
+                (s, c) = (2.0 * PI * freqs[k] * tt).sin_cos();
+            }
+            re[k] += y * c;
+            im[k] -= y * s;
+            // e^{i(θ + δ)} from e^{iθ} and e^{iδ}.
+            (c, s) = (c * cd - s * sd, s * cd + c * sd);
         }
-        freqs.push(f);
-        power.push(re * re + im * im);
     }
+    let power = re.iter().zip(&im).map(|(r, i)| r * r + i * i).collect();
     (freqs, power)
 }
 
@@ -173,4 +180,35 @@ pub fn dominant_frequency(
     band: (f64, f64),
 ) -> Option<f64> {
     spectral_peak(t, x, window, band).frequency
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stepped phasors give the direct transform's power to round-off
+    /// (4000 frequencies, 1001 samples: several re-seeds).
+    #[test]
+    fn spectrum_matches_the_direct_transform() {
+        let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.005).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| (2.0 * PI * 2.18 * t).sin() + 0.3 * (2.0 * PI * 7.1 * t + 0.4).cos())
+            .collect();
+        let (f, p) = spectrum(&t, &x, (0.0, 5.0), (1.0, 5.0), 0.001);
+        let n = t.len();
+        let mean = x.iter().sum::<f64>() / n as f64;
+        let peak = p.iter().fold(0.0f64, |m, &v| m.max(v));
+        for (k, (&fk, &pk)) in f.iter().zip(&p).enumerate().step_by(37) {
+            let (mut re, mut im) = (0.0, 0.0);
+            for i in 0..n {
+                let w = 0.5 - 0.5 * (2.0 * PI * i as f64 / (n - 1) as f64).cos();
+                let (s, c) = (2.0 * PI * fk * t[i]).sin_cos();
+                re += w * (x[i] - mean) * c;
+                im -= w * (x[i] - mean) * s;
+            }
+            let direct = re * re + im * im;
+            assert!((pk - direct).abs() <= 1e-11 * peak, "{k}: {pk} vs {direct}");
+        }
+    }
 }
