@@ -2,10 +2,12 @@
 """Dask's overhead on a sweep: scripts/sweep-dask on a LocalCluster against
 `landing-fsi sweep -j N` on the same machine, same sweep, wall times.
 
-    .venv/bin/python scripts/bench_sweep_dask.py [--cases 12] [--workers 2] [--end 5.0]
+    .venv/bin/python scripts/bench_sweep_dask.py [--cases 12] [--workers 2] [--end 60]
 
 The sweep: --cases variations of the paper's §7.2 case (gear damping spread
-over ±50 %), each to t = --end s (the paper's 5 s, 1000 steps, by default), the free
+over ±50 %), each to t = --end s (60 s, 12000 steps, by default: the length
+of a full-scale roll-out, the runs a cluster is for; the paper's 5 s
+cases take a quarter of a second each, less than Dask's own start), the free
 surface not archived. Both commands run it from scratch into their own
 folder, `landing-fsi sweep` first; each is timed as a whole (Python start,
 cluster start and close included for Dask). The archives and the index must
@@ -118,7 +120,8 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--cases", type=int, default=12)
     p.add_argument("--workers", type=int, default=2, help="Dask workers and landing-fsi sweep -j")
-    p.add_argument("--end", type=float, default=5.0, help="each case's end time (s)")
+    p.add_argument("--end", type=float, default=60.0,
+                   help="each case's end time (s; default 60: 12000 steps, a full-scale roll-out's length)")
     p.add_argument("--idle", type=float, default=5.0,
                    help="seconds an idle LocalCluster is watched for its CPU use (default 5)")
     args = p.parse_args()

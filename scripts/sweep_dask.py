@@ -119,7 +119,19 @@ def run_case(binary: str, run_args: list[str], case: dict, out_dir: str, threads
     if proc.returncode in WHOLE_ARCHIVE:
         os.replace(part, final)  # atomic within DIR: never a half archive under the final name
         # How the run ended is read back from the archive by the index.
-        return {"status": "completed", "shown": "completed" if proc.returncode == 0 else f"failed: {message}"}
+        record = {"status": "completed", "shown": "completed" if proc.returncode == 0 else f"failed: {message}"}
+        if proc.returncode == 0:
+            # The index's read-back of this archive (peaks, spectra), made here
+            # while other cases run rather than for every case at the end; the
+            # index falls back to reading the archive if this fails.
+            head = subprocess.run([exe, "sweep", "--headline", str(final)], capture_output=True,
+                                  text=True, preexec_fn=die_with_parent())
+            if head.returncode == 0:
+                try:
+                    record["headline"] = json.loads(head.stdout)
+                except ValueError:
+                    pass
+        return record
     part.unlink(missing_ok=True)
     if proc.returncode < 0 or proc.returncode == EXIT_INTERRUPTED:
         how = f"signal {-proc.returncode}" if proc.returncode < 0 else "SIGINT"

@@ -67,7 +67,7 @@ pub const WINDOW_FUNCTION: &str = "hann";
 
 /// A dominant-frequency estimate with the conditions it was made under:
 /// either a frequency, or none and the reason.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SpectralPeak {
     /// The dominant frequency (Hz); `None` when there is no clear peak in
     /// the band (see `reason`).
@@ -79,7 +79,7 @@ pub struct SpectralPeak {
     /// The time window analysed, [from, to] (s).
     pub window_s: [f64; 2],
     /// The taper applied over the window ([`WINDOW_FUNCTION`]).
-    pub window_function: &'static str,
+    pub window_function: String,
     /// Power of the strongest in-band ordinate over the spectrum's median
     /// power (0 to Nyquist, outside the peak's main lobe), when computed.
     pub peak_to_floor: Option<f64>,
@@ -101,7 +101,7 @@ pub fn spectral_peak(t: &[f64], x: &[f64], window: (f64, f64), band: (f64, f64))
         reason: None,
         band_hz: [band.0, band.1],
         window_s: [window.0, window.1],
-        window_function: WINDOW_FUNCTION,
+        window_function: WINDOW_FUNCTION.to_string(),
         peak_to_floor: None,
     };
     let (f, p) = spectrum(t, x, window, band, 0.001);

@@ -46,7 +46,8 @@ enum Command {
     /// Run a parameter sweep: each case to its own archive, plus an index.
     Sweep {
         /// The sweep file (JSON: base configuration, cases and/or grid).
-        sweep: PathBuf,
+        #[arg(required_unless_present = "headline")]
+        sweep: Option<PathBuf>,
         /// Output folder (default: the sweep file's name without .json).
         #[arg(short, long, value_name = "DIR")]
         output: Option<PathBuf>,
@@ -62,6 +63,12 @@ enum Command {
         /// the records of a runner elsewhere (JSON: case → {"status", "error"}).
         #[arg(long, value_name = "RECORDS", conflicts_with = "jobs")]
         index_from: Option<PathBuf>,
+        /// Run nothing: print as JSON the headline results the index reports
+        /// of one archive (peaks, dominant frequencies), for a runner elsewhere
+        /// to hand back in its record (scripts/sweep-dask reads each case back
+        /// on its worker right after the run).
+        #[arg(long, value_name = "ARCHIVE", conflicts_with_all = ["jobs", "index_from", "plan"])]
+        headline: Option<PathBuf>,
         /// Replace archives in the folder that do not hold a completed run of
         /// their case's configuration (default: keep them, the case fails),
         /// and write into a folder that is not a sweep folder.
@@ -215,17 +222,22 @@ fn main() -> ExitCode {
             jobs,
             plan,
             index_from,
+            headline,
             force,
-        } => {
-            let dir = output.unwrap_or_else(|| landing_fsi::sweep::default_dir(&sweep));
-            if plan {
-                sweep_plan(&sweep, &dir)
-            } else if let Some(records) = index_from {
-                sweep_index_from(&sweep, &dir, &records)
-            } else {
-                run_sweep(&sweep, &dir, jobs, force)
+        } => match (headline, sweep) {
+            (Some(archive), _) => sweep_headline(&archive),
+            (None, None) => unreachable!("clap requires the sweep file without --headline"),
+            (None, Some(sweep)) => {
+                let dir = output.unwrap_or_else(|| landing_fsi::sweep::default_dir(&sweep));
+                if plan {
+                    sweep_plan(&sweep, &dir)
+                } else if let Some(records) = index_from {
+                    sweep_index_from(&sweep, &dir, &records)
+                } else {
+                    run_sweep(&sweep, &dir, jobs, force)
+                }
             }
-        }
+        },
         Command::Check { config, json } => check(config.as_deref(), json),
         Command::Config { config } => load(config.as_deref()).map(|mut c| {
             if config.is_none() {
@@ -424,6 +436,16 @@ fn sweep_plan(sweep: &Path, dir: &Path) -> Result<ExitCode, Failure> {
     println!(
         "{}",
         serde_json::to_string_pretty(&plan).expect("plan serialises")
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn sweep_headline(archive: &Path) -> Result<ExitCode, Failure> {
+    let h = landing_fsi::sweep::headline(archive)
+        .map_err(|e| Failure::Input(format!("error: {e:#}")))?;
+    println!(
+        "{}",
+        serde_json::to_string(&h).expect("a headline serialises")
     );
     Ok(ExitCode::SUCCESS)
 }

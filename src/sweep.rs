@@ -116,7 +116,7 @@ pub enum Status {
 }
 
 /// A peak of a headline series.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Peak {
     /// Value with its sign (paper scales).
     pub value: f64,
@@ -552,7 +552,7 @@ fn headline_results(path: &Path, entry: &mut IndexEntry) -> anyhow::Result<()> {
                 reason: Some(format!("{topic} not archived")),
                 band_hz: [band.0, band.1],
                 window_s: [window.0, window.1],
-                window_function: crate::analysis::WINDOW_FUNCTION,
+                window_function: crate::analysis::WINDOW_FUNCTION.to_string(),
                 peak_to_floor: None,
             },
         };
@@ -690,6 +690,61 @@ pub struct CaseRecord {
     /// Why it failed.
     #[serde(default)]
     pub error: Option<String>,
+    /// The headline results of a completed case, read back from its archive
+    /// by the runner right after the run (`landing-fsi sweep --headline`),
+    /// so that the index need not read every archive again at the end.
+    #[serde(default)]
+    pub headline: Option<Headline>,
+}
+
+/// The results of one archive the index reports: what
+/// [`headline_results`] reads back.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Headline {
+    /// SHA-256 of the archived configuration (its metadata's).
+    pub config_sha256: String,
+    /// See [`IndexEntry`].
+    pub peaks: BTreeMap<String, Peak>,
+    /// See [`IndexEntry`].
+    pub fd_frequency: Option<f64>,
+    /// See [`IndexEntry`].
+    pub fi_frequency: Option<f64>,
+    /// See [`IndexEntry`].
+    pub p_mid_frequency: Option<f64>,
+    /// See [`IndexEntry`].
+    pub spectra: BTreeMap<String, SpectralPeak>,
+}
+
+/// The headline results of the archive at `path` (for a runner elsewhere).
+pub fn headline(path: &Path) -> anyhow::Result<Headline> {
+    let hash = ArchiveReader::open(path)?
+        .metadata()
+        .get("config_sha256")
+        .cloned()
+        .ok_or_else(|| anyhow!("{}: no config_sha256 in its metadata", path.display()))?;
+    let mut e = IndexEntry {
+        case: String::new(),
+        changes: BTreeMap::new(),
+        archive: String::new(),
+        status: Status::Failed,
+        error: None,
+        config_sha256: None,
+        peaks: BTreeMap::new(),
+        fd_frequency: None,
+        fi_frequency: None,
+        p_mid_frequency: None,
+        spectra: BTreeMap::new(),
+    };
+    headline_results(path, &mut e)?;
+    Ok(Headline {
+        config_sha256: hash,
+        peaks: e.peaks,
+        fd_frequency: e.fd_frequency,
+        fi_frequency: e.fi_frequency,
+        p_mid_frequency: e.p_mid_frequency,
+        spectra: e.spectra,
+    })
 }
 
 /// A sweep file and its cases with their configuration documents.
@@ -773,12 +828,25 @@ pub fn index_from(
                     },
                 }
             })();
-            match result {
-                Ok(status) => match headline_results(&path, &mut entry) {
+            // The runner's read-back where it made one of this configuration.
+            let given = records
+                .get(&case.name)
+                .and_then(|r| r.headline.as_ref())
+                .filter(|h| Some(&h.config_sha256) == entry.config_sha256.as_ref());
+            match (result, given) {
+                (Ok(status), Some(h)) => {
+                    entry.peaks = h.peaks.clone();
+                    entry.fd_frequency = h.fd_frequency;
+                    entry.fi_frequency = h.fi_frequency;
+                    entry.p_mid_frequency = h.p_mid_frequency;
+                    entry.spectra = h.spectra.clone();
+                    entry.status = status;
+                }
+                (Ok(status), None) => match headline_results(&path, &mut entry) {
                     Ok(()) => entry.status = status,
                     Err(e) => entry.error = Some(format!("{e:#}")),
                 },
-                Err(e) => entry.error = Some(format!("{e:#}")),
+                (Err(e), _) => entry.error = Some(format!("{e:#}")),
             }
             entry
         })

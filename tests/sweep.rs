@@ -467,6 +467,38 @@ fn plan_and_index_from_records_match_run() {
     assert_eq!(again, index);
     assert_eq!(std::fs::read(dir.join("index.json")).unwrap(), written);
 
+    // The runner's read-backs (`sweep --headline`, through JSON as the
+    // Dask client hands them over) give the same index, byte for byte; one
+    // of another configuration is not used.
+    let mut with_headlines = BTreeMap::new();
+    for (name, r) in &ran {
+        let mut v = json!({ "status": "completed" });
+        let path = dir.join(format!("{name}.mcap"));
+        if let Ok(h) = sweep::headline(&path) {
+            let mut h = serde_json::to_value(&h).unwrap();
+            if name == "base" {
+                // A stale read-back: wrong numbers under another hash.
+                h["config_sha256"] = json!("0".repeat(64));
+                h["fd_frequency"] = json!(1.0);
+            }
+            v["headline"] = h;
+        }
+        let text = serde_json::to_string(&v).unwrap();
+        let rec: sweep::CaseRecord = serde_json::from_str(&text).unwrap();
+        assert_eq!(rec.status, r.status);
+        with_headlines.insert(name.clone(), rec);
+    }
+    assert!(
+        with_headlines
+            .values()
+            .filter(|r| r.headline.is_some())
+            .count()
+            >= 3
+    );
+    let third = sweep::index_from(&file, &dir, &with_headlines).expect("index");
+    assert_eq!(third, index);
+    assert_eq!(std::fs::read(dir.join("index.json")).unwrap(), written);
+
     let mut records: BTreeMap<String, sweep::CaseRecord> = BTreeMap::new();
     records.insert("base".into(), record("skipped", None));
     records.insert(
