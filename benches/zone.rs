@@ -161,7 +161,7 @@ fn main() {
                     for k in 0..steps {
                         q[0] = 1e-3 * (0.01 * k as f64).sin();
                         water.history(&state, &q_old, &mut work);
-                        water.advance(&mut state, &q, &work);
+                        water.advance(&mut state, &q, &mut work);
                     }
                     let per = t1.elapsed().as_secs_f64() / steps as f64;
                     println!(

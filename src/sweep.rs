@@ -512,7 +512,26 @@ fn is_complete(path: &Path, hash: &str) -> bool {
 /// Peaks from /summary and dominant frequencies from /loads, /gear,
 /// /pressure, read back from the archive (so skipped cases report the same).
 fn headline_results(path: &Path, entry: &mut IndexEntry) -> anyhow::Result<()> {
+    read_headline(path)?.apply(entry);
+    Ok(())
+}
+
+/// What [`headline_results`] reads back, with the archive's configuration hash.
+fn read_headline(path: &Path) -> anyhow::Result<Headline> {
     let r = ArchiveReader::open(path)?;
+    let mut h = Headline {
+        config_sha256: r
+            .metadata()
+            .get("config_sha256")
+            .cloned()
+            .ok_or_else(|| anyhow!("{}: no config_sha256 in its metadata", path.display()))?,
+        peaks: BTreeMap::new(),
+        fd_frequency: None,
+        fi_frequency: None,
+        p_mid_frequency: None,
+        spectra: BTreeMap::new(),
+    };
+    let entry = &mut h;
     let summary = r
         .run_summary()?
         .ok_or_else(|| anyhow!("{}: no /summary", path.display()))?;
@@ -564,7 +583,7 @@ fn headline_results(path: &Path, entry: &mut IndexEntry) -> anyhow::Result<()> {
         *slot = estimate.frequency;
         entry.spectra.insert(key.to_string(), estimate);
     }
-    Ok(())
+    Ok(h)
 }
 
 const CSV_PEAKS: [&str; 6] = [
@@ -718,33 +737,18 @@ pub struct Headline {
 
 /// The headline results of the archive at `path` (for a runner elsewhere).
 pub fn headline(path: &Path) -> anyhow::Result<Headline> {
-    let hash = ArchiveReader::open(path)?
-        .metadata()
-        .get("config_sha256")
-        .cloned()
-        .ok_or_else(|| anyhow!("{}: no config_sha256 in its metadata", path.display()))?;
-    let mut e = IndexEntry {
-        case: String::new(),
-        changes: BTreeMap::new(),
-        archive: String::new(),
-        status: Status::Failed,
-        error: None,
-        config_sha256: None,
-        peaks: BTreeMap::new(),
-        fd_frequency: None,
-        fi_frequency: None,
-        p_mid_frequency: None,
-        spectra: BTreeMap::new(),
-    };
-    headline_results(path, &mut e)?;
-    Ok(Headline {
-        config_sha256: hash,
-        peaks: e.peaks,
-        fd_frequency: e.fd_frequency,
-        fi_frequency: e.fi_frequency,
-        p_mid_frequency: e.p_mid_frequency,
-        spectra: e.spectra,
-    })
+    read_headline(path)
+}
+
+impl Headline {
+    /// Put these results into an index line.
+    fn apply(&self, entry: &mut IndexEntry) {
+        entry.peaks = self.peaks.clone();
+        entry.fd_frequency = self.fd_frequency;
+        entry.fi_frequency = self.fi_frequency;
+        entry.p_mid_frequency = self.p_mid_frequency;
+        entry.spectra = self.spectra.clone();
+    }
 }
 
 /// A sweep file and its cases with their configuration documents.
@@ -835,11 +839,7 @@ pub fn index_from(
                 .filter(|h| Some(&h.config_sha256) == entry.config_sha256.as_ref());
             match (result, given) {
                 (Ok(status), Some(h)) => {
-                    entry.peaks = h.peaks.clone();
-                    entry.fd_frequency = h.fd_frequency;
-                    entry.fi_frequency = h.fi_frequency;
-                    entry.p_mid_frequency = h.p_mid_frequency;
-                    entry.spectra = h.spectra.clone();
+                    h.apply(&mut entry);
                     entry.status = status;
                 }
                 (Ok(status), None) => match headline_results(&path, &mut entry) {
