@@ -207,7 +207,7 @@ impl SurfaceInverse {
             why: e.to_string(),
         })?;
         let rank = u.ncols();
-        let mut s = Scratch::new(tinv.fft_len());
+        let mut s = tinv.scratch();
         let y = toeplitz_solve_columns(&tinv, u, &mut s);
         let vty = product(v.transpose(), y.as_ref());
         let mut r = [Mat::zeros(rank, rank), Mat::zeros(rank, rank)];
@@ -235,7 +235,7 @@ impl SurfaceInverse {
     /// A_s⁻¹ B for the symmetric (k = 0) and antisymmetric (k = 1) blocks.
     fn solve_columns(&self, b: [&Mat<f64>; 2]) -> [Mat<f64>; 2] {
         let nf = self.nf;
-        let mut s = Scratch::new(self.tinv.fft_len());
+        let mut s = self.tinv.scratch();
         let k = b[0].ncols().max(b[1].ncols());
         let mut z = [Mat::zeros(nf, b[0].ncols()), Mat::zeros(nf, b[1].ncols())];
         let mut packed = vec![Complex::default(); nf];
@@ -714,7 +714,7 @@ impl FastHistory {
         FastWork {
             packed: vec![Complex::default(); nf],
             solved: vec![Complex::default(); nf],
-            scratch: Scratch::new(self.surface.tinv.fft_len()),
+            scratch: self.surface.tinv.scratch(),
             u: [vec![0.0; nf], vec![0.0; nf]],
             qz: [vec![0.0; r], vec![0.0; r]],
             c: [vec![0.0; r], vec![0.0; r]],

@@ -70,18 +70,19 @@ pub struct WaterWork {
     w_anti: Vec<f64>,
     y_sym: Vec<f64>,
     y_anti: Vec<f64>,
-    /// Q̇ of the even and of the odd modes.
-    q_even: Vec<f64>,
-    q_odd: Vec<f64>,
+    c: CWork,
     fast: Option<FastWork>,
 }
 
-/// Where [`Water::c_times`] writes.
-enum Target<'a> {
-    /// The work's `w_full`.
-    WFull,
-    /// A vector of N.
-    Phi(&'a mut [f64]),
+/// Scratch of [`CSplit::times`].
+#[derive(Debug, Clone)]
+struct CWork {
+    /// Q̇ of the even and of the odd modes.
+    q_even: Vec<f64>,
+    q_odd: Vec<f64>,
+    /// C Q̇'s symmetric and antisymmetric halves.
+    sym: Vec<f64>,
+    anti: Vec<f64>,
 }
 
 /// C by parity (see [`Water`]'s `c_split`).
@@ -98,9 +99,8 @@ struct CSplit {
 
 impl CSplit {
     fn new(c: &Mat<f64>, modes: &BeamModes, mirror: &Mirror) -> CSplit {
-        let a = modes.half_length();
         let (even, odd): (Vec<usize>, Vec<usize>) =
-            (0..modes.len()).partition(|&m| modes.value(m, a) * modes.value(m, -a) > 0.0);
+            (0..modes.len()).partition(|&m| modes.is_symmetric(m));
         let n = mirror.n;
         let c_even = Mat::from_fn(mirror.n_sym(), even.len(), |i, k| {
             let m = even[k];
@@ -120,6 +120,29 @@ impl CSplit {
             c_even,
             c_odd,
         }
+    }
+
+    fn work(&self, mirror: &Mirror) -> CWork {
+        CWork {
+            q_even: vec![0.0; self.even.len()],
+            q_odd: vec![0.0; self.odd.len()],
+            sym: vec![0.0; mirror.n_sym()],
+            anti: vec![0.0; mirror.n_anti()],
+        }
+    }
+
+    /// `out = C Q̇`: the even modes' symmetric half and the odd modes'
+    /// antisymmetric half, joined.
+    fn times(&self, mirror: &Mirror, q_dot: &[f64], w: &mut CWork, out: &mut [f64]) {
+        for (q, &m) in w.q_even.iter_mut().zip(&self.even) {
+            *q = q_dot[m];
+        }
+        for (q, &m) in w.q_odd.iter_mut().zip(&self.odd) {
+            *q = q_dot[m];
+        }
+        matvec(&mut w.sym, self.c_even.as_ref(), &w.q_even);
+        matvec(&mut w.anti, self.c_odd.as_ref(), &w.q_odd);
+        mirror.join(&w.sym, &w.anti, out);
     }
 }
 
@@ -372,8 +395,7 @@ impl Water {
             w_anti: vec![0.0; nf],
             y_sym: vec![0.0; self.mirror.n_sym()],
             y_anti: vec![0.0; self.mirror.n_anti()],
-            q_even: vec![0.0; self.c_split.even.len()],
-            q_odd: vec![0.0; self.c_split.odd.len()],
+            c: self.c_split.work(&self.mirror),
             fast: match &self.operator {
                 Operator::Fast(f) => Some(f.work()),
                 Operator::Dense { .. } => None,
@@ -440,7 +462,8 @@ impl Water {
             // r C Q̇₀: the old structural velocity's share of G̃ Q̇ at the
             // α-point.
             // (into w_full, free again)
-            self.c_times(q_dot, w, Target::WFull);
+            self.c_split
+                .times(&self.mirror, q_dot, &mut w.c, &mut w.w_full);
             for (h, a) in w.h.iter_mut().zip(&w.w_full) {
                 *h += sc.r * a;
             }
@@ -451,7 +474,8 @@ impl Water {
     pub fn advance(&self, s: &mut WaterState, q_dot: &[f64], w: &mut WaterWork) {
         let nm = &self.scheme;
         // Φ̇ = h + C Q̇ built in the φ slot (φ is rewritten from it below).
-        self.c_times(q_dot, w, Target::Phi(&mut s.phi));
+        self.c_split
+            .times(&self.mirror, q_dot, &mut w.c, &mut s.phi);
         for (p, h) in s.phi.iter_mut().zip(&w.h) {
             *p += h;
         }
@@ -463,25 +487,6 @@ impl Water {
             s.phi[i] = nm.a1 * new + w.v[i];
             s.phi_ddot[i] = nm.a4 * (new - old) + nm.a5 * s.phi_ddot[i];
         }
-    }
-
-    /// `C Q̇` by parity ([`CSplit`]) into `target`, using the work's
-    /// symmetric and antisymmetric scratch (free outside the history solve).
-    fn c_times(&self, q_dot: &[f64], w: &mut WaterWork, target: Target<'_>) {
-        let cs = &self.c_split;
-        for (q, &m) in w.q_even.iter_mut().zip(&cs.even) {
-            *q = q_dot[m];
-        }
-        for (q, &m) in w.q_odd.iter_mut().zip(&cs.odd) {
-            *q = q_dot[m];
-        }
-        matvec(&mut w.y_sym, cs.c_even.as_ref(), &w.q_even);
-        matvec(&mut w.y_anti, cs.c_odd.as_ref(), &w.q_odd);
-        let out = match target {
-            Target::WFull => &mut w.w_full,
-            Target::Phi(p) => p,
-        };
-        self.mirror.join(&w.y_sym, &w.y_anti, out);
     }
 
     /// `out = C_d x` (x on the interface, out per mode), N/m per unit.
@@ -679,9 +684,8 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
     // each mode is even or odd: G̃ of row n−1−i is G̃ of row i times the
     // mode's parity. Only the first half of the rows is integrated.
     let half = n.div_ceil(2);
-    let a = modes.half_length();
     let parity: Vec<f64> = (0..nm)
-        .map(|m| (modes.value(m, a) * modes.value(m, -a)).signum())
+        .map(|m| if modes.is_symmetric(m) { 1.0 } else { -1.0 })
         .collect();
     let blocks: Vec<Mat<f64>> = (0..half.div_ceil(ROWS))
         .into_par_iter()
@@ -697,8 +701,10 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
                     0
                 },
             );
-            let mut near: Vec<(usize, usize)> = Vec::new();
-            let mut middle: Vec<(usize, usize)> = Vec::new();
+            // Closer pairs, with the point's distance to the element, or
+            // its element coordinates (u, v) (from the classification).
+            let mut near: Vec<(usize, usize, f64)> = Vec::new();
+            let mut middle: Vec<(usize, usize, f64, f64)> = Vec::new();
             for (r, i) in rows.clone().enumerate() {
                 let p = mesh.elements[i].centre;
                 for (j, e) in interface.iter().enumerate() {
@@ -727,9 +733,9 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
                     }
                     il[(r, j)] = element_integrals(p, e).0;
                     if dist >= e.length {
-                        middle.push((r, j));
+                        middle.push((r, j, u, v));
                     } else {
-                        near.push((r, j));
+                        near.push((r, j, dist));
                     }
                 }
             }
@@ -743,13 +749,8 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
                 }
                 // Between one and three lengths: 16 points on the table's
                 // own nodes.
-                for &(r, j) in &middle {
-                    let e = &interface[j];
-                    let p = mesh.elements[rows.start + r].centre;
-                    let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
-                    let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
-                    let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
-                    let h = 0.5 * e.length;
+                for &(r, j, u, v) in &middle {
+                    let h = 0.5 * interface[j].length;
                     for (q, (&x, &wt)) in gauss.nodes.iter().zip(&gauss.weights).enumerate() {
                         let s = h * x;
                         let wq = wt * h * 0.5 * ((s - u) * (s - u) + v * v).ln();
@@ -758,17 +759,10 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
                         }
                     }
                 }
-                for &(r, j) in &near {
+                for &(r, j, dist) in &near {
                     let e = &interface[j];
                     let p = mesh.elements[rows.start + r].centre;
-                    let dist0 = {
-                        let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
-                        let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
-                        let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
-                        let h = 0.5 * e.length;
-                        (u.clamp(-h, h) - u).hypot(v)
-                    };
-                    let rl = if dist0 == 0.0 { &singular } else { &gauss };
+                    let rl = if dist == 0.0 { &singular } else { &gauss };
                     if let Some(lagrange) = &lagrange {
                         // f − f_c as its interpolant through the element's
                         // Gauss nodes (the `table`): the log-weighted points

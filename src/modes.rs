@@ -169,6 +169,12 @@ impl BeamModes {
         }
     }
 
+    /// Whether mode `k` is symmetric (even) about the beam's centre: heave
+    /// and the odd mode numbers m = k + 1; pitch and the others are odd.
+    pub fn is_symmetric(&self, k: usize) -> bool {
+        k % 2 == 0
+    }
+
     /// The value and the first three x-derivatives of mode `k` at `x`
     /// (m^-order), bit for bit [`BeamModes::derivative`]'s, with the
     /// transcendental functions evaluated once for all four.

@@ -512,12 +512,13 @@ fn is_complete(path: &Path, hash: &str) -> bool {
 /// Peaks from /summary and dominant frequencies from /loads, /gear,
 /// /pressure, read back from the archive (so skipped cases report the same).
 fn headline_results(path: &Path, entry: &mut IndexEntry) -> anyhow::Result<()> {
-    read_headline(path)?.apply(entry);
+    headline(path)?.apply(entry);
     Ok(())
 }
 
-/// What [`headline_results`] reads back, with the archive's configuration hash.
-fn read_headline(path: &Path) -> anyhow::Result<Headline> {
+/// The headline results of the archive at `path`, with its configuration
+/// hash: what the index reports of it (also for a runner elsewhere).
+pub fn headline(path: &Path) -> anyhow::Result<Headline> {
     let r = ArchiveReader::open(path)?;
     let mut h = Headline {
         config_sha256: r
@@ -733,11 +734,6 @@ pub struct Headline {
     pub p_mid_frequency: Option<f64>,
     /// See [`IndexEntry`].
     pub spectra: BTreeMap<String, SpectralPeak>,
-}
-
-/// The headline results of the archive at `path` (for a runner elsewhere).
-pub fn headline(path: &Path) -> anyhow::Result<Headline> {
-    read_headline(path)
 }
 
 impl Headline {

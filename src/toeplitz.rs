@@ -125,14 +125,14 @@ pub struct Scratch {
 }
 
 impl Scratch {
-    /// Buffers for transforms of size `m`.
-    pub fn new(m: usize) -> Scratch {
-        let z = vec![Complex::default(); m];
+    /// Buffers for the transform `fft`.
+    pub fn new(fft: &Fft) -> Scratch {
+        let z = vec![Complex::default(); fft.len()];
         Scratch {
             a: z.clone(),
             b: z.clone(),
             c: z,
-            fft: vec![Complex::default(); Fft::new(m).scratch_len()],
+            fft: vec![Complex::default(); fft.scratch_len()],
         }
     }
 }
@@ -173,9 +173,9 @@ impl Products {
         }
     }
 
-    /// FFT size.
-    pub fn fft_len(&self) -> usize {
-        self.fft.len()
+    /// Scratch for these products.
+    pub fn scratch(&self) -> Scratch {
+        Scratch::new(&self.fft)
     }
 
     /// `out = T b`.
@@ -241,7 +241,7 @@ impl ToeplitzInverse {
         let n = t.len();
         let mut x = levinson_first_column(t)?;
         let prod = Products::new(t, &vec![0.0; 2 * n - 1]);
-        let mut s = Scratch::new(prod.fft_len());
+        let mut s = prod.scratch();
         let mut buf = vec![Complex::default(); n];
         let mut r = vec![Complex::default(); n];
         let norm_t: f64 = t[0].abs() + 2.0 * t[1..].iter().map(|v| v.abs()).sum::<f64>();
@@ -298,9 +298,9 @@ impl ToeplitzInverse {
         self.n == 0
     }
 
-    /// FFT size.
-    pub fn fft_len(&self) -> usize {
-        self.fft.len()
+    /// Scratch for [`ToeplitzInverse::apply`].
+    pub fn scratch(&self) -> Scratch {
+        Scratch::new(&self.fft)
     }
 
     /// `out = T⁻¹ b` (two real right-hand sides as re and im):
@@ -547,7 +547,7 @@ mod tests {
         let t = kernel(n);
         let h: Vec<f64> = (0..2 * n - 1).map(|k| (k as f64 + 9.0).ln()).collect();
         let prod = Products::new(&t, &h);
-        let mut s = Scratch::new(prod.fft_len());
+        let mut s = prod.scratch();
         let mut p = Probe::new(3);
         let b: Vec<Complex> = (0..n)
             .map(|_| Complex {

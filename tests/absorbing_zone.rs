@@ -171,11 +171,7 @@ fn heave_release_short_surface_with_zone_matches_a_long_one() {
     c.water.wetted_surface = WettedSurface::Closed;
     c.water.log_kernel_length = r0;
     let model = landing_fsi::Model::new(&c).expect("model");
-    let xs = model.static_solution(0.0);
-    let (st, nl) = (&model.structure, model.structure.n_landing());
-    let w_s: f64 = (0..st.n_floating())
-        .map(|k| st.floating.value(k, 0.0) * xs[nl + k])
-        .sum();
+    let w_s = common::static_deflection(&model, 0.0, 0.0);
     let (_, long) = release(1600, None, 60.0, r0);
     let (_, with_zone) = release(200, Some(60.0), 60.0, r0);
     let (_, without) = release(200, None, 60.0, r0);

@@ -475,3 +475,20 @@ fn all_orders_at_once_equal_each_order_bit_for_bit() {
         }
     }
 }
+
+/// `is_symmetric` names the modes whose shapes are even about the centre:
+/// f(−x) = f(x) for them, f(−x) = −f(x) for the others.
+#[test]
+fn symmetric_modes_are_the_even_shapes() {
+    let modes = BeamModes::new(100.0, 5e8, 500.0, 40);
+    for k in 0..40 {
+        let sign = if modes.is_symmetric(k) { 1.0 } else { -1.0 };
+        for x in [3.7, 21.0, 50.0] {
+            let (a, b) = (modes.value(k, x), modes.value(k, -x));
+            assert!(
+                (b - sign * a).abs() <= 1e-12 * (1.0 + a.abs()),
+                "mode {k} at {x}"
+            );
+        }
+    }
+}

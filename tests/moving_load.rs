@@ -56,6 +56,19 @@ fn case(modes: usize, ns: usize, nf: usize, zone: Option<f64>, speed: f64, end: 
     c
 }
 
+/// The aircraft's weight P (N/m).
+fn weight(c: &Config) -> f64 {
+    c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity
+}
+
+/// The infinite beam's deflection under the load at 1 m/s (steady) and at
+/// rest (Winkler), m.
+fn under_the_load(c: &Config) -> (f64, f64) {
+    let (p, b) = (weight(c), reference(c));
+    let (steady, _) = b.steady_deflection(p, 1.0, 0.0).expect("subcritical");
+    (steady, b.winkler(p, 0.0))
+}
+
 fn reference(c: &Config) -> FloatingBeam {
     FloatingBeam {
         bending_stiffness: c.floating_beam.bending_stiffness,
@@ -80,21 +93,15 @@ fn moving_load_against_the_steady_solution() {
     let ei: f64 = env_or("EI", 5e8);
     let mut c = case(modes, ns, nf, (la > 0.0).then_some(la), 1.0, end);
     c.floating_beam.bending_stiffness = ei;
-    let p = c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity;
-    let b = reference(&c);
-    let (steady, _) = b.steady_deflection(p, 1.0, 0.0).expect("subcritical");
-    let winkler = b.winkler(p, 0.0);
+    let (p, b) = (weight(&c), reference(&c));
+    let (steady, winkler) = under_the_load(&c);
     let model = Model::new(&c).expect("model");
-    let x = model.static_solution(0.0);
-    let nl = model.structure.n_landing();
-    let fl = &model.structure.floating;
-    let w_static_finite: f64 = (0..fl.len()).map(|m| fl.value(m, 0.0) * x[nl + m]).sum();
+    let w_static_finite = common::static_deflection(&model, 0.0, 0.0);
     println!("P {p} N/m: steady infinite {steady:.6e}, Winkler infinite {winkler:.6e}, finite static {w_static_finite:.6e}; c_min {:.2}", b.least_phase_speed());
     let t0 = std::time::Instant::now();
     let (_, h) = common::run(&c);
     for r in h.rows.iter().step_by(200) {
-        let xs = model.static_solution(r[1]);
-        let ws: f64 = (0..fl.len()).map(|m| fl.value(m, r[1]) * xs[nl + m]).sum();
+        let ws = common::static_deflection(&model, r[1], r[1]);
         println!(
             "  t {:.1} X {:.1} W_mid {:.4e} F_i/F0 {:.4}  quasi-static W(X_C) {:.4e}",
             r[0],
@@ -136,15 +143,9 @@ fn moving_load_on_a_soft_beam_matches_the_steady_solution() {
         c
     };
     let c = make(Some(500.0));
-    let p = c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity;
-    let b = reference(&c);
-    let (steady, _) = b.steady_deflection(p, 1.0, 0.0).expect("subcritical");
-    let winkler = b.winkler(p, 0.0);
+    let (steady, winkler) = under_the_load(&c);
     let model = Model::new(&c).expect("model");
-    let x = model.static_solution(0.0);
-    let nl = model.structure.n_landing();
-    let fl = &model.structure.floating;
-    let finite: f64 = (0..fl.len()).map(|m| fl.value(m, 0.0) * x[nl + m]).sum();
+    let finite = common::static_deflection(&model, 0.0, 0.0);
     assert!(
         (finite / winkler - 1.0).abs() < 1e-3,
         "finite {finite} vs {winkler}"
@@ -240,10 +241,7 @@ fn issue_sizing_started_settled_matches_the_steady_solution() {
     let mut c = case(200, 500, 400, Some(100.0), 1.0, 40.0);
     c.floating_beam.bending_stiffness = 5e6;
     c.touchdown.settled = true;
-    let p = c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity;
-    let b = reference(&c);
-    let (steady, _) = b.steady_deflection(p, 1.0, 0.0).expect("subcritical");
-    let winkler = b.winkler(p, 0.0);
+    let (steady, winkler) = under_the_load(&c);
     let (_, h) = common::run(&c);
     let last = h.rows.last().expect("rows");
     assert!((last[0] - 40.0).abs() < 1e-9 && last[1].abs() < 1e-9);

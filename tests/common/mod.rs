@@ -330,3 +330,13 @@ pub fn rewrite_edited(
     }
     w.finish().unwrap();
 }
+
+/// The floating beam's static deflection W(x) (m) with the aircraft parked
+/// at `x_contact`: the modal static solution's floating coordinates summed
+/// over the mode shapes at `x`.
+pub fn static_deflection(model: &Model, x_contact: f64, x: f64) -> f64 {
+    let q = model.static_solution(x_contact);
+    let nl = model.structure.n_landing();
+    let fl = &model.structure.floating;
+    (0..fl.len()).map(|m| fl.value(m, x) * q[nl + m]).sum()
+}
