@@ -1,8 +1,10 @@
 //! The water operators at scale, side by side in one process (issue #11):
 //! setup, time per step and total of `dense` and `fast` on the same case,
 //! and their ratio; solver only (no output). `cargo bench --bench scale
-//! [-- CASE…]` with CASE among `big`, `8040`, `moving`, `paper` (default:
-//! all, `big` first so that its peak memory is its own).
+//! [-- CASE… [--reps R]]` with CASE among `big`, `8040`, `moving`, `paper`
+//! (default: all, `big` first so that its peak memory is its own); each
+//! side-by-side case runs each operator R times (default 2) and keeps the
+//! best, the figure least disturbed by the rest of the machine.
 //!
 //! - big: N = 20 040 (§7.2 with N_f = 10⁴ per side), 1000 steps, fast only,
 //!   with the process's peak resident memory; dense would need the memory
@@ -28,11 +30,16 @@ fn time(config: &Config, op: WaterOperator) -> (f64, f64, f64) {
     if let Some((r, blocks)) = model.water.fast_ranks() {
         println!("  (fast: far-side rank {r}; per block N_st, ranks of S⁻¹K_S and P: {blocks:?})");
     }
+    println!(
+        "  (C's free-surface rows applied at inner dimensions {:?})",
+        model.water.c_free_ranks()
+    );
     let mut sim = Simulation::new(&model);
     let t1 = Instant::now();
     sim.run(&mut Discard, &AtomicBool::new(false)).expect("run");
     let stepping = t1.elapsed().as_secs_f64();
     assert_eq!(sim.step_number(), model.steps());
+
     (setup, stepping / model.steps() as f64, setup + stepping)
 }
 
@@ -55,12 +62,21 @@ fn row(name: &str, (setup, step, total): (f64, f64, f64)) {
     );
 }
 
-fn side_by_side(title: &str, c: &Config) {
+/// The best (smallest total) of `reps` runs: the figure least disturbed
+/// by whatever else the machine did meanwhile.
+fn best(c: &Config, op: WaterOperator, reps: usize) -> (f64, f64, f64) {
+    (0..reps.max(1))
+        .map(|_| time(c, op))
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .expect("one run")
+}
+
+fn side_by_side(title: &str, c: &Config, reps: usize) {
     let n = 2 * c.water.free_surface_elements_per_side + c.water.interface_elements;
-    println!("{title}: N = {n}, {} steps", c.steps());
-    let dense = time(c, WaterOperator::Dense);
+    println!("{title}: N = {n}, {} steps, best of {reps}", c.steps());
+    let dense = best(c, WaterOperator::Dense, reps);
     row("dense", dense);
-    let fast = time(c, WaterOperator::Fast);
+    let fast = best(c, WaterOperator::Fast, reps);
     row("fast", fast);
     println!(
         "  ratio dense/fast: setup {:.1}×, per step {:.1}×, total {:.1}×",
@@ -87,9 +103,17 @@ fn dense_bytes(n: usize, nf: usize) -> f64 {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args()
-        .skip(1)
-        .filter(|a| !a.starts_with('-'))
+    let all: Vec<String> = std::env::args().skip(1).collect();
+    // `--reps R`: each operator run R times, the best kept (default 2).
+    let reps = all
+        .iter()
+        .position(|a| a == "--reps")
+        .and_then(|i| all.get(i + 1)?.parse().ok())
+        .unwrap_or(2);
+    let args: Vec<String> = all
+        .iter()
+        .filter(|a| !a.starts_with('-') && a.parse::<usize>().is_err())
+        .cloned()
         .collect();
     let want = |k: &str| args.is_empty() || args.iter().any(|a| a == k);
     println!("{} threads", rayon::current_num_threads());
@@ -105,14 +129,18 @@ fn main() {
         );
     }
     if want("8040") {
-        side_by_side("N = 8040 (§7.2, N_f = 4000 per side)", &paper_with(4000));
+        side_by_side(
+            "N = 8040 (§7.2, N_f = 4000 per side)",
+            &paper_with(4000),
+            reps,
+        );
     }
     if want("moving") {
         let c =
             Config::from_json(include_str!("../examples/moving-load-100m.json")).expect("example");
-        side_by_side("moving load (examples/moving-load-100m.json)", &c);
+        side_by_side("moving load (examples/moving-load-100m.json)", &c, reps);
     }
     if want("paper") {
-        side_by_side("§7.2 (examples/paper-7.2.json)", &Config::paper());
+        side_by_side("§7.2 (examples/paper-7.2.json)", &Config::paper(), reps);
     }
 }

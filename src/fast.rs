@@ -35,8 +35,8 @@
 //! the fast operator with the absorbing zone).
 
 use crate::bem::Mirror;
-use crate::green::element_integrals;
-use crate::linalg::{matvec, matvec_add, product, thin_svd, Lu};
+use crate::green::{element_double_layer, element_integrals};
+use crate::linalg::{matvec, matvec_add, product, Compressed, Lu};
 use crate::mesh::{ElementKind, Mesh};
 use crate::scheme::Scheme;
 use crate::toeplitz::{hankel_cross, Complex, Scratch, ToeplitzInverse};
@@ -128,7 +128,7 @@ pub fn collinear_single(d: f64, len: f64, ln_r0: f64) -> f64 {
     raw - len * ln_r0
 }
 
-/// Single (m) and double layers of both mirror blocks (symmetric,
+/// Single (m, zero unless `single`) and double layers of both mirror blocks (symmetric,
 /// antisymmetric) between half-index rows and columns: column j stands for
 /// elements j and N − 1 − j. Each pair of element integrals is computed
 /// once for both blocks; the middle element (N odd) belongs to the
@@ -138,14 +138,19 @@ fn split_layers(
     r0: f64,
     rows: std::ops::Range<usize>,
     cols: std::ops::Range<usize>,
+    single: bool,
 ) -> [(Mat<f64>, Mat<f64>); 2] {
     let n = mesh.len();
     let ln_r0 = r0.ln();
     let els = &mesh.elements;
     let entry = |i: usize, j: usize| {
-        let (il, id) = element_integrals(els[i].centre, &els[j]);
         let diag = if i == j { PI } else { 0.0 };
-        (il - els[j].length * ln_r0, id - diag)
+        if single {
+            let (il, id) = element_integrals(els[i].centre, &els[j]);
+            (il - els[j].length * ln_r0, id - diag)
+        } else {
+            (0.0, element_double_layer(els[i].centre, &els[j]) - diag)
+        }
     };
     let middle = |k: usize| 2 * k + 1 == n;
     // (symmetric, antisymmetric) single and double entries.
@@ -290,59 +295,6 @@ fn toeplitz_solve_columns(tinv: &ToeplitzInverse, b: &Mat<f64>, s: &mut Scratch)
     z
 }
 
-/// A fixed matrix applied as L (R x) when its numerical rank k (singular
-/// values above 1e-15 of the largest, i.e. round-off) makes that cheaper.
-enum Coupling {
-    Dense(Mat<f64>),
-    Factored { left: Mat<f64>, right: Mat<f64> },
-}
-
-impl Coupling {
-    fn new(m: Mat<f64>) -> Coupling {
-        let (r, c) = m.shape();
-        let Some((u, s, v)) = thin_svd(m.as_ref()) else {
-            return Coupling::Dense(m);
-        };
-        let top = s.first().copied().unwrap_or(0.0);
-        let k = s.iter().take_while(|&&x| x > 1e-15 * top).count();
-        if k * (r + c) >= r * c * 3 / 4 {
-            return Coupling::Dense(m);
-        }
-        Coupling::Factored {
-            left: Mat::from_fn(r, k, |i, j| u[(i, j)] * s[j]),
-            right: Mat::from_fn(k, c, |i, j| v[(j, i)]),
-        }
-    }
-
-    /// The inner dimension (the rank when factored).
-    fn inner(&self) -> usize {
-        match self {
-            Coupling::Dense(m) => m.ncols(),
-            Coupling::Factored { left, .. } => left.ncols(),
-        }
-    }
-
-    /// `y = alpha M x + (y if add)`.
-    fn apply(&self, y: &mut [f64], x: &[f64], tmp: &mut [f64], alpha: f64, add: bool) {
-        match self {
-            Coupling::Dense(m) => {
-                if !add {
-                    y.fill(0.0);
-                }
-                matvec_add(y, m.as_ref(), x, alpha);
-            }
-            Coupling::Factored { left, right } => {
-                let t = &mut tmp[..right.nrows()];
-                matvec(t, right.as_ref(), x);
-                if !add {
-                    y.fill(0.0);
-                }
-                matvec_add(y, left.as_ref(), t, alpha);
-            }
-        }
-    }
-}
-
 /// The absorbing zone's correction of A⁻¹ (D12): with the zone, column j
 /// of the free-surface block is scaled by a4 + e_j instead of a4, so
 /// `A_z = A + B Sᵀ`, S the zone's unit columns and B = G_FF[:, Z] diag(e)
@@ -428,12 +380,20 @@ impl ZoneCorrection {
     }
 }
 
+/// Singular values of S⁻¹K_S and P below this fraction of the largest are
+/// dropped. Their entries are computed to about 1e-13 of it: the spectra
+/// of their bands far from the structure fall to a flat floor there (the
+/// FFT solves' round-off), below a few singular values of real content;
+/// 1e-12 keeps those and drops the floor, which makes both couplings rank
+/// ≈ 16 on the moving-load case (250 × 1600 per block) instead of full.
+const COUPLING_RANK_TOL: f64 = 1e-12;
+
 /// One mirror block's structure coupling.
 struct Block {
     /// S⁻¹ K_S (N_st,b × N_f).
-    ks: Coupling,
+    ks: Compressed,
     /// P = A⁻¹ a1 D_FS (N_f × N_st,b).
-    p: Coupling,
+    p: Compressed,
 }
 
 /// The fast operator's fixed matrices.
@@ -454,11 +414,7 @@ impl FastHistory {
     pub fn coupling_ranks(&self) -> [(usize, usize, usize); 2] {
         [0, 1].map(|k| {
             let b = &self.blocks[k];
-            let ns = match &b.p {
-                Coupling::Dense(m) => m.ncols(),
-                Coupling::Factored { right, .. } => right.ncols(),
-            };
-            (ns, b.ks.inner(), b.p.inner())
+            (b.p.ncols(), b.ks.inner(), b.p.inner())
         })
     }
 }
@@ -562,13 +518,14 @@ impl FastHistory {
         // symmetric block's size; the antisymmetric block drops the middle
         // element where there is one).
         let nb = sizes[0];
-        let (l_sf, d_sf): (Vec<_>, Vec<_>) =
-            split_layers(mesh, r0, nf..nb, 0..nf).into_iter().unzip();
-        let d_fs: Vec<_> = split_layers(mesh, r0, 0..nf, nf..nb)
+        let (l_sf, d_sf): (Vec<_>, Vec<_>) = split_layers(mesh, r0, nf..nb, 0..nf, true)
+            .into_iter()
+            .unzip();
+        let d_fs: Vec<_> = split_layers(mesh, r0, 0..nf, nf..nb, false)
             .into_iter()
             .map(|(_, d)| d)
             .collect();
-        let d_ss: Vec<_> = split_layers(mesh, r0, nf..nb, nf..nb)
+        let d_ss: Vec<_> = split_layers(mesh, r0, nf..nb, nf..nb, false)
             .into_iter()
             .map(|(_, d)| d)
             .collect();
@@ -688,8 +645,8 @@ impl FastHistory {
             Mat::zeros(st.len(), nmodes)
         };
         let mut blocks = blocks.into_iter().map(|(ks, p)| Block {
-            ks: Coupling::new(ks),
-            p: Coupling::new(p),
+            ks: Compressed::new(ks, COUPLING_RANK_TOL),
+            p: Compressed::new(p, COUPLING_RANK_TOL),
         });
         let (b0, b1) = (blocks.next().expect("sym"), blocks.next().expect("anti"));
         Ok(FastSetup {

@@ -27,7 +27,7 @@ use crate::bem::{Mirror, MirrorLayers};
 use crate::config::{Config, GtildeRule, InitialState, WaterOperator};
 use crate::fast::{FastError, FastHistory, FastWork};
 use crate::green::{element_integrals, log_weighted_points, Rule};
-use crate::linalg::{matvec, matvec_add, Lu};
+use crate::linalg::{matvec, matvec_add, Compressed, Lu};
 use crate::mesh::Mesh;
 use crate::modes::BeamModes;
 use crate::scheme::Scheme;
@@ -83,6 +83,39 @@ struct CWork {
     /// C Q̇'s symmetric and antisymmetric halves.
     sym: Vec<f64>,
     anti: Vec<f64>,
+    /// The factored free-surface rows' inner product.
+    tmp: Vec<f64>,
+}
+
+/// Singular values of C's free-surface rows below this fraction of the
+/// largest are dropped (C is computed to round-off of its largest entries;
+/// far from the structure its rows are smooth in the element index, rank
+/// ≈ 10–30 over thousands of elements).
+const C_RANK_TOL: f64 = 1e-13;
+
+/// One parity half of C: its free-surface rows (factored where their rank
+/// pays) and the structure's rows.
+struct CHalf {
+    free: Compressed,
+    structure: Mat<f64>,
+}
+
+impl CHalf {
+    fn new(c: Mat<f64>, free_rows: usize) -> CHalf {
+        let free = Mat::from_fn(free_rows, c.ncols(), |i, j| c[(i, j)]);
+        CHalf {
+            free: Compressed::new(free, C_RANK_TOL),
+            structure: Mat::from_fn(c.nrows() - free_rows, c.ncols(), |i, j| {
+                c[(free_rows + i, j)]
+            }),
+        }
+    }
+
+    fn times(&self, x: &[f64], out: &mut [f64], tmp: &mut [f64]) {
+        let (f, s) = out.split_at_mut(self.free.nrows());
+        self.free.apply(f, x, tmp, 1.0, false);
+        matvec(s, self.structure.as_ref(), x);
+    }
 }
 
 /// C by parity (see [`Water`]'s `c_split`).
@@ -92,13 +125,15 @@ struct CSplit {
     /// Odd (antisymmetric) modes, in mode order.
     odd: Vec<usize>,
     /// The symmetric half of C's even columns (⌈N/2⌉ × even).
-    c_even: Mat<f64>,
+    c_even: CHalf,
     /// The antisymmetric half of C's odd columns (⌊N/2⌋ × odd).
-    c_odd: Mat<f64>,
+    c_odd: CHalf,
 }
 
 impl CSplit {
-    fn new(c: &Mat<f64>, modes: &BeamModes, mirror: &Mirror) -> CSplit {
+    /// C's halves for a mesh of `free_rows` free-surface elements per side
+    /// (the first rows of each half).
+    fn new(c: &Mat<f64>, modes: &BeamModes, mirror: &Mirror, free_rows: usize) -> CSplit {
         let (even, odd): (Vec<usize>, Vec<usize>) =
             (0..modes.len()).partition(|&m| modes.is_symmetric(m));
         let n = mirror.n;
@@ -117,8 +152,8 @@ impl CSplit {
         CSplit {
             even,
             odd,
-            c_even,
-            c_odd,
+            c_even: CHalf::new(c_even, free_rows),
+            c_odd: CHalf::new(c_odd, free_rows),
         }
     }
 
@@ -128,7 +163,13 @@ impl CSplit {
             q_odd: vec![0.0; self.odd.len()],
             sym: vec![0.0; mirror.n_sym()],
             anti: vec![0.0; mirror.n_anti()],
+            tmp: vec![0.0; self.c_even.free.inner().max(self.c_odd.free.inner())],
         }
+    }
+
+    /// Inner dimensions of the free-surface rows as applied (even, odd).
+    fn free_ranks(&self) -> (usize, usize) {
+        (self.c_even.free.inner(), self.c_odd.free.inner())
     }
 
     /// `out = C Q̇`: the even modes' symmetric half and the odd modes'
@@ -140,8 +181,8 @@ impl CSplit {
         for (q, &m) in w.q_odd.iter_mut().zip(&self.odd) {
             *q = q_dot[m];
         }
-        matvec(&mut w.sym, self.c_even.as_ref(), &w.q_even);
-        matvec(&mut w.anti, self.c_odd.as_ref(), &w.q_odd);
+        self.c_even.times(&w.q_even, &mut w.sym, &mut w.tmp);
+        self.c_odd.times(&w.q_odd, &mut w.anti, &mut w.tmp);
         mirror.join(&w.sym, &w.anti, out);
     }
 }
@@ -250,7 +291,7 @@ impl Water {
                     .map(|z| (z.left.as_slice(), z.column_extra(scheme.a1))),
             )?;
             return Ok(Water {
-                c_split: CSplit::new(&fast.c, modes, &mirror),
+                c_split: CSplit::new(&fast.c, modes, &mirror, mesh.free_per_side),
                 mesh,
                 gravity,
                 density,
@@ -327,7 +368,7 @@ impl Water {
         let st = mesh.structure_range();
         let added_mass_map = Mat::from_fn(st.len(), modes.len(), |i, j| s_full[(st.start + i, j)]);
         Ok(Water {
-            c_split: CSplit::new(&c, modes, &mirror),
+            c_split: CSplit::new(&c, modes, &mirror, mesh.free_per_side),
             mesh,
             gravity,
             density,
@@ -368,6 +409,13 @@ impl Water {
             Operator::Fast(f) => Some((f.hankel_rank, f.coupling_ranks())),
             Operator::Dense { .. } => None,
         }
+    }
+
+    /// The inner dimensions of C's free-surface rows as applied per step
+    /// (even modes' symmetric half, odd modes' antisymmetric half): their
+    /// rank where factoring pays, else the number of modes of that parity.
+    pub fn c_free_ranks(&self) -> (usize, usize) {
+        self.c_split.free_ranks()
     }
 
     /// Which operator computes the history.

@@ -13,10 +13,10 @@
 
 use crate::mesh::{Element, Point};
 
-/// Closed-form element integrals `(∫ ln r ds, ∫ ∂ ln r/∂n_q ds)` (m, 1)
-/// of the element `e` seen from the point `p`.
+/// Element coordinates of `p` seen from `e`: the ends ξ₁, ξ₂ (m), the
+/// normal offset v (m) and the subtended angle θ.
 #[inline]
-pub fn element_integrals(p: Point, e: &Element) -> (f64, f64) {
+fn seen_from(p: Point, e: &Element) -> (f64, f64, f64, f64) {
     let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
     let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
     let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
@@ -30,14 +30,40 @@ pub fn element_integrals(p: Point, e: &Element) -> (f64, f64) {
     } else {
         (v * (x2 - x1)).atan2(v * v + x1 * x2)
     };
-    let prim = |x: f64| {
-        if x == 0.0 {
-            0.0
-        } else {
-            x * (0.5 * (x * x + v * v).ln() - 1.0)
-        }
+    (x1, x2, v, theta)
+}
+
+/// Closed-form element integrals `(∫ ln r ds, ∫ ∂ ln r/∂n_q ds)` (m, 1)
+/// of the element `e` seen from the point `p`.
+#[inline]
+pub fn element_integrals(p: Point, e: &Element) -> (f64, f64) {
+    let (x1, x2, v, theta) = seen_from(p, e);
+    let (r1, r2) = (x1 * x1 + v * v, x2 * x2 + v * v);
+    let len = x2 - x1;
+    let single = if r1 > len * len && r2 > len * len {
+        // Off the element: [ξ(ln r − 1)] from ξ₁ to ξ₂ written as
+        // ℓ(ln r₂ − 1) + ξ₁ ln(r₂/r₁) with r₂² − r₁² = ℓ(ξ₁ + ξ₂): the
+        // textbook difference of two nearly equal products loses ~d/ℓ·ε
+        // at distance d, which made the far blocks of the fast operator's
+        // couplings look full-rank at 1e-11 of their norm.
+        len * (0.5 * r2.ln() - 1.0) + x1 * 0.5 * (len * (x1 + x2) / r1).ln_1p()
+    } else {
+        let prim = |x: f64, r: f64| {
+            if x == 0.0 {
+                0.0
+            } else {
+                x * (0.5 * r.ln() - 1.0)
+            }
+        };
+        prim(x2, r2) - prim(x1, r1)
     };
-    (prim(x2) - prim(x1) + v * theta, -theta)
+    (single + v * theta, -theta)
+}
+
+/// The double layer `∫ ∂ ln r/∂n_q ds` alone (see [`element_integrals`]).
+#[inline]
+pub fn element_double_layer(p: Point, e: &Element) -> f64 {
+    -seen_from(p, e).3
 }
 
 /// Nodes and weights of n-point Gauss–Legendre quadrature on [−1, 1],

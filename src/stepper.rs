@@ -838,12 +838,27 @@ impl<'m> Simulation<'m> {
         set(&mut o.big_q_ddot, &as_[nl..]);
         let bq = &xs[nl..];
         let bqd = &vs[nl..];
-        product(&m.modes_at_centres, bq, &mut o.w_centres);
-        product(&m.modes_at_centres, bqd, &mut o.w_dot_centres);
-        product(&m.modes_at_points, bq, &mut o.w_points);
-        product(&m.modes_at_points, bqd, &mut o.w_dot_points);
-        product(&m.landing_at_points, &xs[..nl], &mut o.landing_w);
-        product(&m.landing_at_points, &vs[..nl], &mut o.landing_w_dot);
+        products(
+            &m.modes_at_centres,
+            bq,
+            bqd,
+            &mut o.w_centres,
+            &mut o.w_dot_centres,
+        );
+        products(
+            &m.modes_at_points,
+            bq,
+            bqd,
+            &mut o.w_points,
+            &mut o.w_dot_points,
+        );
+        products(
+            &m.landing_at_points,
+            &xs[..nl],
+            &vs[..nl],
+            &mut o.landing_w,
+            &mut o.landing_w_dot,
+        );
         o.w_mid = m.modes_at_mid.iter().zip(bq).map(|(f, q)| f * q).sum();
         let mesh = m.mesh();
         let rho = m.water.density;
@@ -1128,10 +1143,27 @@ fn set(dst: &mut Vec<f64>, src: &[f64]) {
     dst.extend_from_slice(src);
 }
 
-fn product(a: &DMatrix<f64>, x: &[f64], out: &mut Vec<f64>) {
-    out.resize(a.nrows(), 0.0);
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = (0..a.ncols()).map(|j| a[(i, j)] * x[j]).sum();
+/// `out = A x` and `out_dot = A x_dot` in one pass over A's columns (A is
+/// column-major: contiguous columns, and A read once for both).
+fn products(
+    a: &DMatrix<f64>,
+    x: &[f64],
+    x_dot: &[f64],
+    out: &mut Vec<f64>,
+    out_dot: &mut Vec<f64>,
+) {
+    let n = a.nrows();
+    out.clear();
+    out.resize(n, 0.0);
+    out_dot.clear();
+    out_dot.resize(n, 0.0);
+    for (j, col) in a.column_iter().enumerate() {
+        let (c, cd) = (x[j], x_dot[j]);
+        let col = col.as_slice();
+        for ((o, od), &v) in out.iter_mut().zip(out_dot.iter_mut()).zip(col) {
+            *o += v * c;
+            *od += v * cd;
+        }
     }
 }
 

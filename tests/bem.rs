@@ -206,16 +206,22 @@ fn element_integrals_match_gauss_legendre_off_the_element() {
         "element integrals vs Gauss-64: ln r {:e} (·ℓ), angle {:e}",
         worst.0, worst.1
     );
-    // Very far points (the paper's mesh spans ~2000 element lengths): the
-    // closed form's ∫ln r is a difference of two values ξ(ln r − 1) of size
-    // ~dist·ln(dist), so its absolute error grows like ε·dist·ln(dist)
-    // while the value itself is only ℓ·ln(dist). Asserted:
-    // ≤ 2ε·(dist/ℓ)·(1 + |ln dist|)·ℓ (measured up to ~0.3 of that:
-    // 4.9e-13·ℓ at 1000ℓ, i.e. 6e-14 of the value); the angle stays ≤ 1e-15.
+    // Very far points (the paper's mesh spans ~2000 element lengths, the
+    // moving-load case ~9000): the textbook ∫ln r, a difference of two
+    // values ξ(ln r − 1) of size ~dist·ln(dist), loses ε·dist·ln(dist)
+    // while the value itself is only ℓ·ln(dist). The form used off the
+    // element, ℓ(ln r₂ − 1) + ξ₁ ln(r₂/r₁), keeps the value's own
+    // precision. Asserted: ≤ 16ε·(1 + |ln dist|)·ℓ whatever the distance
+    // (the textbook form reaches ~0.3·2ε·(dist/ℓ)(1 + |ln dist|)·ℓ, over
+    // 10× this bound from 100ℓ on); the angle stays ≤ 1e-15.
     for e in &elements {
-        for &k in &[100.0, 1000.0, 3000.0] {
+        // Oblique, and in line with the element (a free surface's far pairs).
+        for (k, (ua, ub)) in [100.0, 1000.0, 3000.0, 10000.0]
+            .into_iter()
+            .flat_map(|k| [(k, (0.6, 0.8)), (k, (1.0, 0.0))])
+        {
             let l = e.length;
-            let (a, b) = (0.6 * k, 0.8 * k);
+            let (a, b) = (ua * k, ub * k);
             let p = [
                 e.centre[0] + l * (a * e.tangent[0] + b * e.normal[0]),
                 e.centre[1] + l * (a * e.tangent[1] + b * e.normal[1]),
@@ -223,7 +229,7 @@ fn element_integrals_match_gauss_legendre_off_the_element() {
             let (cl, cd) = element_integrals(p, e);
             let (gl, gd) = gauss_integrals(p, e);
             let dist = k * l;
-            let bound = 2.0 * f64::EPSILON * k * (1.0 + dist.ln().abs()) * l;
+            let bound = 16.0 * f64::EPSILON * (1.0 + dist.ln().abs()) * l;
             eprintln!(
                 "  far {k}ℓ (ℓ = {l:.3}): ∫ln r error {:.2e}·ℓ (bound {:.2e}·ℓ), angle {:.1e}, value {:.3}·ℓ",
                 (cl - gl).abs() / l,
