@@ -2,14 +2,16 @@
 """Dask's overhead on a sweep: scripts/sweep-dask on a LocalCluster against
 `landing-fsi sweep -j N` on the same machine, same sweep, wall times.
 
-    .venv/bin/python scripts/bench_sweep_dask.py [--cases 12] [--workers 2] [--end 60]
+    .venv/bin/python scripts/bench_sweep_dask.py [--cases 12] [--workers 2] [--end 60] [--rounds 2]
 
 The sweep: --cases variations of the paper's §7.2 case (gear damping spread
 over ±50 %), each to t = --end s (60 s, 12000 steps, by default: the length
 of a full-scale roll-out, the runs a cluster is for; the paper's 5 s
 cases take a quarter of a second each, less than Dask's own start), the free
 surface not archived. Both commands run it from scratch into their own
-folder, `landing-fsi sweep` first; each is timed as a whole (Python start,
+folder, --rounds times each in alternating order (A B, B A, …), and the
+best time of each is compared: the same sweep by the same command moved by
+±10 % from one run to the next on the 2-core machine; each is timed as a whole (Python start,
 cluster start and close included for Dask). The archives and the index must
 come out identical. CPU time (user + system of every process waited for)
 (of every process started, on Linux) is printed beside the wall time: on a machine shared with other work the
@@ -122,6 +124,8 @@ def main() -> int:
     p.add_argument("--workers", type=int, default=2, help="Dask workers and landing-fsi sweep -j")
     p.add_argument("--end", type=float, default=60.0,
                    help="each case's end time (s; default 60: 12000 steps, a full-scale roll-out's length)")
+    p.add_argument("--rounds", type=int, default=2,
+                   help="times each sweep is run, alternating which goes first; the best of each is compared (default 2)")
     p.add_argument("--idle", type=float, default=5.0,
                    help="seconds an idle LocalCluster is watched for its CPU use (default 5)")
     args = p.parse_args()
@@ -142,19 +146,37 @@ def main() -> int:
         steps = round(args.end / config["time"]["step"])
         print(f"{args.cases} cases of {steps} steps (§7.2 mesh), {args.workers} at once, "
               f"{os.cpu_count()} cores; load average before: {os.getloadavg()[0]:.1f}")
-        rust = timed([binary, "sweep", sweep, "-o", tmp / "rust", "-j", args.workers])
         env = dict(os.environ, LANDING_PYTHON=sys.executable)
-        dask = timed([HERE / "sweep-dask", sweep, "-o", tmp / "dask", "--workers", args.workers, "--binary", binary,
-                      "--dashboard", "127.0.0.1:0"], env=env)
-        names = sorted(p.name for p in (tmp / "rust").iterdir())
-        same = names == sorted(p.name for p in (tmp / "dask").iterdir()) and all(
-            filecmp.cmp(tmp / "rust" / n, tmp / "dask" / n, shallow=False) for n in names)
+
+        def rust_sweep(k):
+            out = tmp / f"rust{k}"
+            return timed([binary, "sweep", sweep, "-o", out, "-j", args.workers]), out
+
+        def dask_sweep(k):
+            out = tmp / f"dask{k}"
+            return timed([HERE / "sweep-dask", sweep, "-o", out, "--workers", args.workers, "--binary", binary,
+                          "--dashboard", "127.0.0.1:0"], env=env), out
+
+        # Rounds in the order A B, B A, A B, …: a drift of the machine's
+        # speed over the bench weighs on both alike; the best of each is kept.
+        rusts, dasks_ = [], []
+        for k in range(args.rounds):
+            order = (rust_sweep, dask_sweep) if k % 2 == 0 else (dask_sweep, rust_sweep)
+            for run in order:
+                (timing, out) = run(k)
+                (rusts if run is rust_sweep else dasks_).append((timing, out))
+        for (timing, out) in rusts + dasks_:
+            print(f"  {out.name:<6} wall {timing[0]:7.2f} s  CPU {timing[1]:7.2f} s")
+        (rust, rust_dir), (dask, dask_dir) = min(rusts, key=lambda r: r[0][0]), min(dasks_, key=lambda r: r[0][0])
+        names = sorted(p.name for p in rust_dir.iterdir())
+        same = names == sorted(p.name for p in dask_dir.iterdir()) and all(
+            filecmp.cmp(rust_dir / n, dask_dir / n, shallow=False) for n in names)
         ours = cluster_cost(args.workers, defaults=False, idle=args.idle)
         dasks = cluster_cost(args.workers, defaults=True, idle=args.idle)
     (rust, rust_cpu), (dask, dask_cpu) = rust, dask
     ratio = dask / rust
     fixed = ours["start"] + ours["close"]
-    print(f"                             wall s     CPU s")
+    print(f"best of {args.rounds}                    wall s     CPU s")
     print(f"landing-fsi sweep -j {args.workers}      {rust:8.2f}  {rust_cpu:8.2f}")
     print(f"sweep-dask --workers {args.workers}      {dask:8.2f}  {dask_cpu:8.2f}")
     print(f"ratio dask / landing-fsi    {ratio:8.3f}  {dask_cpu / rust_cpu:8.3f}  "

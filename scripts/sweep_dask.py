@@ -166,8 +166,9 @@ def parse_args(argv):
     p.add_argument("--retries", type=int, metavar="K", default=2,
                    help="further attempts of a case lost with its worker or killed (default 2)")
     p.add_argument("--threads", type=int, metavar="T", default=None,
-                   help="solver threads of each case's run (default: the binary's, every core of the "
-                   "worker's machine, as `landing-fsi sweep` shares them); results do not depend on it")
+                   help="solver threads of each case's run (default on a LocalCluster: the cores over "
+                   "--workers, as `landing-fsi sweep -j N` shares them; on --scheduler: the binary's, "
+                   "every core of the worker's machine); results do not depend on it")
     p.add_argument("--dashboard", metavar="HOST:PORT", default="127.0.0.1:8787",
                    help="LocalCluster dashboard address (default 127.0.0.1:8787; port 0: any free port)")
     args = p.parse_args(argv)
@@ -180,6 +181,15 @@ def parse_args(argv):
     if args.scheduler and args.workers is not None:
         p.error("--workers: only for a LocalCluster (without --scheduler)")
     return args
+
+
+def local_threads(workers: int, cores: int) -> int:
+    """Each case's solver threads on a LocalCluster of `workers` processes:
+    the cores shared out, as `landing-fsi sweep -j N` shares one pool of
+    them. N processes each running a case with every core's threads
+    oversubscribe the machine N-fold (a pair of 60 s §7.2 runs at once on 2
+    cores: 2.58 s with 2 threads each, 2.25 s with 1)."""
+    return max(1, cores // max(workers, 1))
 
 
 def client_binary(binary: str | None) -> str:
@@ -235,9 +245,32 @@ LOCAL = {"distributed.worker.multiprocessing-method": "forkserver"} \
     if "forkserver" in multiprocessing.get_all_start_methods() else {}
 
 
+def start_fork_server():
+    """Start the fork server a LocalCluster's workers come from now, so that
+    its import of Dask runs on another core while this process imports Dask
+    and starts the scheduler and its dashboard (it would otherwise start
+    only when the first worker is wanted, after both): the cluster was up
+    0.25–0.5 s sooner (1.0–1.15 s against 1.3–1.8 s from the client's
+    start, scripts/bench_sweep_dask.py's machine). Dask's own preload list
+    is set later and is moot once the server runs. The server, and so every
+    worker it forks, ignores Ctrl-C, as _connect wants of the workers."""
+    if not LOCAL:
+        return
+    import multiprocessing.forkserver
+
+    multiprocessing.get_context("forkserver").set_forkserver_preload(["distributed"])
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        multiprocessing.forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 @contextlib.contextmanager
 def connect(args):
     """A Client on the given scheduler, or on a LocalCluster of --workers processes."""
+    if not args.scheduler:
+        start_fork_server()
     try:
         import dask
         import distributed  # noqa: F401
@@ -293,6 +326,8 @@ def run(args) -> int:
     exe = client_binary(args.binary)
     if not args.scheduler:
         args.workers = args.workers or os.cpu_count() or 1
+        if args.threads is None:
+            args.threads = local_threads(args.workers, os.cpu_count() or 1)
     sweep = args.sweep.resolve()
     # Absolute: the workers resolve DIR as the client does.
     out = (args.output or args.sweep.with_suffix("")).resolve()

@@ -323,3 +323,11 @@ def test_imported_as_a_module_on_workers_that_lack_it(binary, tmp_path, existing
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert all(e["status"] == "completed" for e in index(out).values())
+
+
+def test_a_local_cluster_shares_the_cores_among_its_workers():
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import sweep_dask
+
+    assert [sweep_dask.local_threads(w, 8) for w in (1, 2, 3, 8, 16)] == [8, 4, 2, 1, 1]
+    assert sweep_dask.local_threads(2, 2) == 1
