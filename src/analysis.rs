@@ -29,7 +29,15 @@ pub fn spectrum(
         .collect();
     let count = ((hi - lo) / df).floor() as usize + 1;
     let freqs: Vec<f64> = (0..count).map(|k| lo + k as f64 * df).collect();
-    // Σ y e^{−iωt} for every ω of the grid: per sample, the phasor steps
+    if let Some(h) = uniform_step(&samples) {
+        let y: Vec<f64> = samples.iter().map(|s| s.1).collect();
+        let power = chirp_z(&y, h, lo, df, count)
+            .iter()
+            .map(|z| z.norm_sqr())
+            .collect();
+        return (freqs, power);
+    }
+    // Unevenly sampled: Σ y e^{−iωt} for every ω of the grid: per sample, the phasor steps
     // from one frequency to the next by e^{−i 2π df t} (a complex product
     // instead of a sine and a cosine), re-seeded exactly every RESEED
     // frequencies so that the products' round-off stays ~1e-13.
@@ -50,6 +58,57 @@ pub fn spectrum(
     }
     let power = re.iter().zip(&im).map(|(r, i)| r * r + i * i).collect();
     (freqs, power)
+}
+
+/// The samples' step h (s) when they are evenly spaced, t_j = j h to 1e-6
+/// of h (the archive's times are steps × Δt rounded to the nanosecond:
+/// 2e-7 of a 5 ms step), else `None`.
+fn uniform_step(samples: &[(f64, f64)]) -> Option<f64> {
+    let n = samples.len();
+    let h = samples[n - 1].0 / (n - 1) as f64;
+    (h > 0.0
+        && samples
+            .iter()
+            .enumerate()
+            .all(|(j, s)| (s.0 - j as f64 * h).abs() <= 1e-6 * h))
+    .then_some(h)
+}
+
+/// `Σ_j y_j e^{−i2π f_k j h}` on the grid f_k = lo + k df, k < count, by
+/// Bluestein's chirp-z transform: with jk = (j² + k² − (k − j)²)/2 the sum
+/// is `w_k Σ_j (a_j w_j) conj(w_{k−j})`, w_m = e^{−iπ df h m²} and a_j =
+/// y_j e^{−i2π lo j h}, a convolution done by three FFTs of the smallest
+/// 5-smooth size ≥ n + count − 1. The same sum as the stepped phasors
+/// (`spectrum_matches_the_direct_transform`) in O((n + count) log) instead
+/// of O(n · count): the index's read-back of a 60 s §7.2 case spent 85 %
+/// of its 3 s on the direct sums.
+fn chirp_z(y: &[f64], h: f64, lo: f64, df: f64, count: usize) -> Vec<crate::toeplitz::Complex> {
+    use crate::toeplitz::{fft_size, Complex, Fft};
+    let n = y.len();
+    let fft = Fft::new(fft_size(n + count - 1));
+    let len = fft.len();
+    let mut scratch = vec![Complex::default(); fft.scratch_len()];
+    let alpha = df * h;
+    // m² is exact in f64 for every m here (< 2⁵³).
+    let w = |m: usize| Complex::from_polar(1.0, -PI * alpha * (m as f64) * (m as f64));
+    let mut b = vec![Complex::default(); len];
+    for (j, (bj, &yj)) in b.iter_mut().zip(y).enumerate() {
+        *bj = Complex::from_polar(yj, -2.0 * PI * lo * j as f64 * h) * w(j);
+    }
+    let mut v = vec![Complex::default(); len];
+    for (m, vm) in v.iter_mut().enumerate().take(count) {
+        *vm = w(m).conj();
+    }
+    for m in 1..n {
+        v[len - m] = w(m).conj();
+    }
+    fft.forward(&mut b, &mut scratch);
+    fft.forward(&mut v, &mut scratch);
+    for (bk, vk) in b.iter_mut().zip(&v) {
+        *bk *= vk;
+    }
+    fft.inverse(&mut b, &mut scratch);
+    (0..count).map(|k| w(k) * b[k]).collect()
 }
 
 /// A dominant peak must stand this many times above the spectrum's floor
@@ -186,16 +245,39 @@ pub fn dominant_frequency(
 mod tests {
     use super::*;
 
-    /// The stepped phasors give the direct transform's power to round-off
-    /// (4000 frequencies, 1001 samples: several re-seeds).
+    /// Both ways of summing (the chirp-z transform for evenly spaced
+    /// samples, the stepped phasors otherwise) give the direct transform's
+    /// power to round-off (4000 frequencies, 1001 samples: several
+    /// re-seeds of the phasors).
     #[test]
     fn spectrum_matches_the_direct_transform() {
-        let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.005).collect();
+        let even: Vec<f64> = (0..1001).map(|i| i as f64 * 0.005).collect();
+        // Uneven: every sample between the ends moved by up to 1e-4 of a
+        // step (the ends stay, so that the window keeps every sample).
+        let uneven: Vec<f64> = even
+            .iter()
+            .enumerate()
+            .map(|(i, &t)| {
+                if i == 0 || i == 1000 {
+                    t
+                } else {
+                    t + 5e-7 * (0.7 * i as f64).sin()
+                }
+            })
+            .collect();
+        assert!(uniform_step(&even.iter().map(|&t| (t, 0.0)).collect::<Vec<_>>()).is_some());
+        assert!(uniform_step(&uneven.iter().map(|&t| (t, 0.0)).collect::<Vec<_>>()).is_none());
+        for t in [even, uneven] {
+            matches_the_direct_transform(&t);
+        }
+    }
+
+    fn matches_the_direct_transform(t: &[f64]) {
         let x: Vec<f64> = t
             .iter()
             .map(|&t| (2.0 * PI * 2.18 * t).sin() + 0.3 * (2.0 * PI * 7.1 * t + 0.4).cos())
             .collect();
-        let (f, p) = spectrum(&t, &x, (0.0, 5.0), (1.0, 5.0), 0.001);
+        let (f, p) = spectrum(t, &x, (0.0, 5.0), (1.0, 5.0), 0.001);
         let n = t.len();
         let mean = x.iter().sum::<f64>() / n as f64;
         let peak = p.iter().fold(0.0f64, |m, &v| m.max(v));
