@@ -38,24 +38,25 @@ fn seen_from(p: Point, e: &Element) -> (f64, f64, f64, f64) {
 #[inline]
 pub fn element_integrals(p: Point, e: &Element) -> (f64, f64) {
     let (x1, x2, v, theta) = seen_from(p, e);
-    let (r1, r2) = (x1 * x1 + v * v, x2 * x2 + v * v);
+    // Squared distances to the element's ends.
+    let (r1_sq, r2_sq) = (x1 * x1 + v * v, x2 * x2 + v * v);
     let len = x2 - x1;
-    let single = if r1 > len * len && r2 > len * len {
+    let single = if r1_sq > len * len && r2_sq > len * len {
         // Off the element: [ξ(ln r − 1)] from ξ₁ to ξ₂ written as
         // ℓ(ln r₂ − 1) + ξ₁ ln(r₂/r₁) with r₂² − r₁² = ℓ(ξ₁ + ξ₂): the
         // textbook difference of two nearly equal products loses ~d/ℓ·ε
         // at distance d, which made the far blocks of the fast operator's
         // couplings look full-rank at 1e-11 of their norm.
-        len * (0.5 * r2.ln() - 1.0) + x1 * 0.5 * (len * (x1 + x2) / r1).ln_1p()
+        len * (0.5 * r2_sq.ln() - 1.0) + x1 * 0.5 * (len * (x1 + x2) / r1_sq).ln_1p()
     } else {
-        let prim = |x: f64, r: f64| {
+        let prim = |x: f64, r_sq: f64| {
             if x == 0.0 {
                 0.0
             } else {
-                x * (0.5 * r.ln() - 1.0)
+                x * (0.5 * r_sq.ln() - 1.0)
             }
         };
-        prim(x2, r2) - prim(x1, r1)
+        prim(x2, r2_sq) - prim(x1, r1_sq)
     };
     (single + v * theta, -theta)
 }

@@ -157,6 +157,9 @@ impl Compressed {
     /// `m`, factored where its rank at relative tolerance `tol` pays.
     pub fn new(m: Mat<f64>, tol: f64) -> Compressed {
         let (r, c) = m.shape();
+        if r == 0 || c == 0 {
+            return Compressed::Dense(m);
+        }
         let Some((u, s, v)) = thin_svd(m.as_ref()) else {
             return Compressed::Dense(m);
         };
@@ -283,6 +286,16 @@ mod tests {
         cm.apply(&mut y, &x, &mut tmp, 1.0, false);
         for i in 0..r {
             assert!((y[i] - want[i]).abs() <= 1e-13 * peak);
+        }
+    }
+
+    #[test]
+    fn compressed_takes_an_empty_matrix() {
+        for (r, c) in [(0, 5), (5, 0), (0, 0)] {
+            let cm = Compressed::new(Mat::zeros(r, c), 1e-12);
+            let mut y = vec![1.0; r];
+            cm.apply(&mut y, &vec![1.0; c], &mut [], 1.0, false);
+            assert!(y.iter().all(|&v| v == 0.0));
         }
     }
 
