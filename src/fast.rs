@@ -1,8 +1,8 @@
 //! The fast water operator: the history response `y = M⁻¹ G w` of the
 //! boundary-element step (M = a4 G + a1 H, [`crate::fluid`]) without ever
-//! forming M⁻¹ G, in O(N_f log N_f + N_f (N_st + r)) a step and O(N_f (N_st
-//! + r + M_f)) memory (N_st structure elements, r ≈ 20–40 the numerical
-//! rank of the far-side coupling).
+//! forming M⁻¹ G, in O(N_f log N_f + N_f (N_st + r)) a step and
+//! O(N_f (N_st + r + M_f)) memory (N_st structure elements, r ≈ 20–40 the
+//! numerical rank of the far-side coupling).
 //!
 //! Per mirror-symmetry block (sign s = +1 symmetric, −1 antisymmetric), with
 //! F the free surface of one side and S the structure's elements,

@@ -195,6 +195,10 @@ enum Operator {
     Fast(Box<FastHistory>),
 }
 
+/// The fast operator's far-side rank and, per mirror block, its structure
+/// elements and the inner dimensions of S⁻¹K_S and P as applied.
+pub type FastRanks = (usize, [(usize, usize, usize); 2]);
+
 /// Everything about the water that does not change during a run.
 pub struct Water {
     /// The boundary.
@@ -404,7 +408,7 @@ impl Water {
     }
 
     /// The fast operator's ranks ([`FastHistory::coupling_ranks`]).
-    pub fn fast_ranks(&self) -> Option<(usize, [(usize, usize, usize); 2])> {
+    pub fn fast_ranks(&self) -> Option<FastRanks> {
         match &self.operator {
             Operator::Fast(f) => Some((f.hankel_rank, f.coupling_ranks())),
             Operator::Dense { .. } => None,

@@ -602,7 +602,7 @@ impl<'m> Simulation<'m> {
             let mut flipped = false;
             for u in 0..st.gear.len() {
                 if !st.gear.consistent(g.acts[u], g.ext[u], g.force[u])
-                    && !(flipped && iterations > 4)
+                    && (!flipped || iterations <= 4)
                 {
                     g.acts[u] = !g.acts[u];
                     flipped = true;

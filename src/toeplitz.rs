@@ -266,6 +266,8 @@ impl ToeplitzInverse {
                 *x += d.re;
             }
         }
+        // Written so that a NaN residual is refused too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(residual <= 1e-13) {
             return Err(ToeplitzError::Inaccurate(residual));
         }
@@ -514,14 +516,14 @@ mod tests {
                 .collect();
             let mut y = x.clone();
             fft.forward(&mut y, &mut f);
-            for k in 0..n {
+            for (k, yk) in y.iter().enumerate() {
                 let (mut re, mut im) = (0.0, 0.0);
                 for (j, v) in x.iter().enumerate() {
                     let a = -2.0 * PI * (j * k) as f64 / n as f64;
                     re += v.re * a.cos() - v.im * a.sin();
                     im += v.re * a.sin() + v.im * a.cos();
                 }
-                assert!((y[k].re - re).abs() < 1e-13 && (y[k].im - im).abs() < 1e-13);
+                assert!((yk.re - re).abs() < 1e-13 && (yk.im - im).abs() < 1e-13);
             }
             fft.inverse(&mut y, &mut f);
             for (a, b) in x.iter().zip(&y) {

@@ -290,12 +290,12 @@ fn unilateral_undamped_bounce_is_ballistic_in_the_air_and_never_pulls() {
             let tau = dt;
             let v0 = (q(k + 1) - q(k)) / tau + g * tau; // q(k+1) = q(k) + v0 τ − g τ²
             let mut worst = 0.0f64;
-            for i in k..=e {
+            for (i, step) in s.iter().enumerate().take(e + 1).skip(k) {
                 let t = (i - k) as f64 * tau;
                 let pred = q(k) + v0 * t - g * t * t;
-                worst = worst.max((q(i) - pred).abs());
+                worst = worst.max((step.q[0] - pred).abs());
                 assert!(
-                    s[i].unit_force.iter().all(|&f| f == 0.0),
+                    step.unit_force.iter().all(|&f| f == 0.0),
                     "airborne step {i} carries a force"
                 );
             }
