@@ -249,11 +249,13 @@ def start_fork_server():
     """Start the fork server a LocalCluster's workers come from now, so that
     its import of Dask runs on another core while this process imports Dask
     and starts the scheduler and its dashboard (it would otherwise start
-    only when the first worker is wanted, after both): the cluster was up
-    0.25–0.5 s sooner (1.0–1.15 s against 1.3–1.8 s from the client's
-    start, scripts/bench_sweep_dask.py's machine). Dask's own preload list
-    is set later and is moot once the server runs. The server, and so every
-    worker it forks, ignores Ctrl-C, as _connect wants of the workers."""
+    only when the first worker is wanted, after both). Started just after
+    the client's import of Dask, in three paired timings on the 2-core
+    machine, the cluster was up 0.98–1.15 s from the client's start against
+    1.31–1.77 s; started before that import, as here, it overlaps the
+    import too. Dask's own preload list is set later and is moot once the
+    server runs. The server, and so every worker it forks, ignores Ctrl-C,
+    as _connect wants of the workers."""
     if not LOCAL:
         return
     import multiprocessing.forkserver
