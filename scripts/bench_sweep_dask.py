@@ -2,24 +2,30 @@
 """Dask's overhead on a sweep: scripts/sweep-dask on a LocalCluster against
 `landing-fsi sweep -j N` on the same machine, same sweep, wall times.
 
-    .venv/bin/python scripts/bench_sweep_dask.py [--cases 12] [--workers 2] [--end 60] [--rounds 2]
+    .venv/bin/python scripts/bench_sweep_dask.py [--cases 12] [--workers 2] [--end 60] [--rounds 4]
 
 The sweep: --cases variations of the paper's §7.2 case (gear damping spread
 over ±50 %), each to t = --end s (60 s, 12000 steps, by default: the length
 of a full-scale roll-out, the runs a cluster is for; the paper's 5 s
 cases take a quarter of a second each, less than Dask's own start), the free
 surface not archived. Both commands run it from scratch into their own
-folder, --rounds times each in alternating order (A B, B A, …), and the
-best time of each is compared: the same sweep by the same command moved by
-±10 % from one run to the next on the 2-core machine; each is timed as a whole (Python start,
-cluster start and close included for Dask). The archives and the index must
-come out identical. CPU time (user + system of every process waited for)
-(of every process started, on Linux) is printed beside the wall time: on a machine shared with other work the
-wall times move with its load, the CPU times much less. Also timed: a
-LocalCluster of --workers processes started and closed with nothing to do
-(Dask's fixed cost, which the overhead is then given without), and the CPU
-it uses while idle, as sweep-dask sets it up and with Dask's defaults.
-Target: Dask's wall time within 10 % of `landing-fsi sweep`'s.
+folder, --rounds times each in alternating order (A B, B A, …), each
+timed as a whole (Python start, cluster start and close included for
+Dask). The same sweep by the same command moved by ±10 % from one run to
+the next on the 2-core machine, and over a bench the machine's speed
+drifts: the rounds of one bench ran 13.5 s, then 15.4–16.6 s, for the same
+`landing-fsi sweep`. So each round's two runs, back to back, give a ratio,
+and the target is judged on the median of those ratios (a drift of the
+machine between rounds cancels out of it, and one disturbed round does
+not move it); the ratio of the best time of each is printed beside it.
+The archives and the index must come out identical. CPU time (user +
+system of every process started, on Linux) is printed beside the wall
+time. Also timed: a LocalCluster of --workers processes started, its
+dashboard's first page loaded, and closed, with nothing to do (Dask's
+fixed cost, which the overhead is then given without), and the CPU it
+uses while idle, as sweep-dask sets it up and with Dask's defaults.
+Target: the median round's Dask wall time within 10 % of `landing-fsi
+sweep`'s.
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ import json
 import os
 import pathlib
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -79,14 +86,15 @@ def timed(command: list[str], env=None) -> tuple[float, float]:
 def cluster_cost(workers: int, defaults: bool, idle: float) -> dict:
     """A LocalCluster as sweep-dask makes it (its own code, `connect`), or
     with Dask's defaults instead of sweep-dask's settings (QUIET, LOCAL):
-    seconds to start it and to close it, the CPU-seconds its processes
-    (client, scheduler, workers) use to start and close it, and per second
-    while idle for `idle` s. In a child Python, as multiprocessing needs an
+    seconds to start it, to load its dashboard's first page (which attaches
+    the dashboard) and to close it, the CPU-seconds its processes (client,
+    scheduler, workers) use for those, and per second while idle for
+    `idle` s. In a child Python, as multiprocessing needs an
     importable main."""
     code = (
         "import argparse, json, sys, time\n"
         f"sys.path.insert(0, {str(HERE)!r})\n"
-        "import psutil, sweep_dask\n"
+        "import psutil, sweep_dask, urllib.request\n"
         "def cpu():\n"
         "    me = psutil.Process()\n"
         "    return sum(sum(p.cpu_times()[:2]) for p in [me, *me.children(recursive=True)])\n"
@@ -97,11 +105,14 @@ def cluster_cost(workers: int, defaults: bool, idle: float) -> dict:
         "    t = time.perf_counter()\n"
         "    with sweep_dask.connect(args) as client:\n"
         "        start = time.perf_counter() - t\n"
+        "        t = time.perf_counter()\n"
+        "        urllib.request.urlopen(client.dashboard_link).read()\n"
+        "        dashboard = time.perf_counter() - t\n"
         "        c, t = cpu(), time.perf_counter()\n"
         f"        time.sleep({idle})\n"
         "        idle = (cpu() - c) / (time.perf_counter() - t)\n"
         "        t = time.perf_counter()\n"
-        "    print(json.dumps({'start': start, 'close': time.perf_counter() - t, 'idle': idle}))\n"
+        "    print(json.dumps({'start': start, 'dashboard': dashboard, 'close': time.perf_counter() - t, 'idle': idle}))\n"
     )
     with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
         f.write(code)
@@ -124,8 +135,9 @@ def main() -> int:
     p.add_argument("--workers", type=int, default=2, help="Dask workers and landing-fsi sweep -j")
     p.add_argument("--end", type=float, default=60.0,
                    help="each case's end time (s; default 60: 12000 steps, a full-scale roll-out's length)")
-    p.add_argument("--rounds", type=int, default=2,
-                   help="times each sweep is run, alternating which goes first; the best of each is compared (default 2)")
+    p.add_argument("--rounds", type=int, default=4,
+                   help="times each sweep is run, alternating which goes first; the median of the rounds' "
+                   "ratios is judged (default 4)")
     p.add_argument("--idle", type=float, default=5.0,
                    help="seconds an idle LocalCluster is watched for its CPU use (default 5)")
     args = p.parse_args()
@@ -158,15 +170,19 @@ def main() -> int:
                           "--dashboard", "127.0.0.1:0"], env=env), out
 
         # Rounds in the order A B, B A, A B, …: a drift of the machine's
-        # speed over the bench weighs on both alike; the best of each is kept.
+        # speed within a round weighs on both alike, over the rounds.
         rusts, dasks_ = [], []
         for k in range(args.rounds):
             order = (rust_sweep, dask_sweep) if k % 2 == 0 else (dask_sweep, rust_sweep)
             for run in order:
                 (timing, out) = run(k)
                 (rusts if run is rust_sweep else dasks_).append((timing, out))
-        for (timing, out) in rusts + dasks_:
-            print(f"  {out.name:<6} wall {timing[0]:7.2f} s  CPU {timing[1]:7.2f} s")
+        print("round   landing-fsi sweep      sweep-dask        ratio")
+        print("        wall s   CPU s       wall s   CPU s     wall")
+        ratios = []
+        for k, ((r, _), (d, _)) in enumerate(zip(rusts, dasks_)):
+            ratios.append(d[0] / r[0])
+            print(f"  {k:<4} {r[0]:7.2f} {r[1]:7.2f}     {d[0]:7.2f} {d[1]:7.2f}    {ratios[-1]:6.3f}")
         (rust, rust_dir), (dask, dask_dir) = min(rusts, key=lambda r: r[0][0]), min(dasks_, key=lambda r: r[0][0])
         names = sorted(p.name for p in rust_dir.iterdir())
         same = names == sorted(p.name for p in dask_dir.iterdir()) and all(
@@ -174,19 +190,24 @@ def main() -> int:
         ours = cluster_cost(args.workers, defaults=False, idle=args.idle)
         dasks = cluster_cost(args.workers, defaults=True, idle=args.idle)
     (rust, rust_cpu), (dask, dask_cpu) = rust, dask
-    ratio = dask / rust
+    median = statistics.median(ratios)
     fixed = ours["start"] + ours["close"]
+    print(f"median of the {args.rounds} rounds' ratios dask / landing-fsi: {median:.3f} "
+          f"(wall overhead {100 * (median - 1):+.1f} %, target ≤ {100 * TARGET:.0f} %: "
+          f"{'met' if median - 1 <= TARGET else 'MISSED'}; rounds {100 * (min(ratios) - 1):+.1f} to "
+          f"{100 * (max(ratios) - 1):+.1f} %)")
     print(f"best of {args.rounds}                    wall s     CPU s")
     print(f"landing-fsi sweep -j {args.workers}      {rust:8.2f}  {rust_cpu:8.2f}")
     print(f"sweep-dask --workers {args.workers}      {dask:8.2f}  {dask_cpu:8.2f}")
-    print(f"ratio dask / landing-fsi    {ratio:8.3f}  {dask_cpu / rust_cpu:8.3f}  "
-          f"(wall overhead {100 * (ratio - 1):+.1f} %, target ≤ {100 * TARGET:.0f} %)")
+    print(f"ratio of the best times     {dask / rust:8.3f}  {dask_cpu / rust_cpu:8.3f}  "
+          f"(wall overhead {100 * (dask / rust - 1):+.1f} %)")
     print(f"of which the LocalCluster's start + close {fixed:.2f} s (Dask's fixed cost): the rest "
           f"{dask - rust - fixed:+.2f} s ({100 * (dask - rust - fixed) / rust:+.1f} %); the fixed cost is "
           f"≤ {100 * TARGET:.0f} % of sweeps from {fixed / TARGET:.0f} s")
-    print(f"LocalCluster of {args.workers} workers              start s  close s  their CPU-s  idle CPU-s/s")
+    print(f"LocalCluster of {args.workers} workers              start s  dashboard s  close s  their CPU-s  idle CPU-s/s")
     for name, c in (("sweep-dask's (forkserver, quiet)", ours), ("Dask's defaults (spawn)", dasks)):
-        print(f"  {name:32} {c['start']:7.2f}  {c['close']:7.2f}  {c['cpu']:11.2f}  {c['idle']:12.3f}")
+        print(f"  {name:32} {c['start']:7.2f}  {c['dashboard']:11.2f}  {c['close']:7.2f}  {c['cpu']:11.2f}  {c['idle']:12.3f}")
+    print("  (dashboard: its first page load, which attaches it; a sweep nobody watches does not pay it)")
     print(f"archives and index identical: {'yes' if same else 'NO'}; "
           f"load average after: {os.getloadavg()[0]:.1f}")
     return 0 if same else 1

@@ -308,11 +308,20 @@ def _connect(args):
         cluster = LocalCluster(
             n_workers=workers,
             threads_per_worker=1,  # one case at a time per worker process
+            # No memory limit, so no monitor of it in the nannies and
+            # workers: a worker holds only case records; the runs' memory is
+            # their own processes', which a worker's limit would not count.
+            memory_limit=0,
             processes=True,
             host="127.0.0.1",  # scheduler, nanny and workers on loopback only
             dashboard_address=args.dashboard,
-            # A case lost with its worker is tried on up to --retries more workers.
-            scheduler_kwargs={"allowed_failures": args.retries},
+            scheduler_kwargs={
+                # A case lost with its worker is tried on up to --retries more workers.
+                "allowed_failures": args.retries,
+                # Its HTTP server listens from the start; the dashboard's
+                # pages are attached when first asked for (lazy_dashboard).
+                "dashboard": False,
+            },
             # Failed attempts are retried and failed cases recorded in the index.
             silence_logs=logging.CRITICAL,
         )
@@ -321,7 +330,46 @@ def _connect(args):
     finally:
         signal.signal(signal.SIGINT, previous)
     with cluster, Client(cluster) as client:
+        if args.dashboard:
+            client.run_on_scheduler(lazy_dashboard)
         yield client
+
+
+def lazy_dashboard(dask_scheduler):
+    """On a LocalCluster's scheduler, started without Dask's dashboard but
+    with its HTTP server: attach the dashboard on the first request for a
+    page the server does not have (/status, /, …), then send the browser
+    there again. Attached at the start, its import (Bokeh) held back the
+    first cases: a LocalCluster of 2 workers was up in 0.96–1.08 s with it
+    against 0.61–0.71 s without (three paired starts on the 2-core
+    machine); attached once the first cases ran, it took its CPU from them.
+    Here it is paid by whoever opens the dashboard, once, in the first page
+    load (0.7–0.8 s, scripts/bench_sweep_dask.py). Runs on the
+    scheduler's event loop (`Client.run_on_scheduler`), as does the
+    handler, which attaches the pages as the Scheduler does when started
+    with them."""
+    import importlib.util
+
+    from tornado import web
+
+    server = dask_scheduler.http_application  # tries its own routes, then each application's
+
+    class Attach(web.RequestHandler):
+        def get(self, _path):
+            if waiting in server.applications:
+                if importlib.util.find_spec("bokeh") is None:
+                    raise web.HTTPError(503, reason="the dashboard needs bokeh: pip install -r scripts/requirements.txt")
+                import distributed.dashboard.scheduler as dashboard
+
+                server.applications.remove(waiting)
+                # The prefix the Scheduler gives it by default (LocalCluster sets none).
+                dashboard.connect(server, dask_scheduler.http_server, dask_scheduler, prefix="/")
+            self.redirect(self.request.uri)  # now served by the dashboard, or its 404
+
+        head = get
+
+    waiting = web.Application([(r"/(.*)", Attach)])
+    server.add_application(waiting)
 
 
 def run(args) -> int:
@@ -403,8 +451,17 @@ def schedule(client, args, run_args, todo, out, records) -> bool:
     waiting = list(reversed(todo))  # pop() takes the cases in the sweep's order
     running: dict = {}  # future → case name
 
+    threads, counted = 0, 0.0  # the cluster's task threads, and when they were counted
+
     def top_up():
-        threads = sum(client.nthreads().values())
+        """Hand out cases to the threads free. The threads are counted again
+        (a call to the scheduler) at most every POLL_SECONDS: a case's end
+        frees its thread, and the next case goes out at once, before the
+        ended one's record is fetched (each call to the scheduler or a worker
+        between the two held the worker idle: 20–40 ms a case before)."""
+        nonlocal threads, counted
+        if time.monotonic() - counted >= POLL_SECONDS:
+            threads, counted = sum(client.nthreads().values()), time.monotonic()
         while waiting and len(running) < max(threads, 1):
             case = waiting.pop()
             future = client.submit(
@@ -424,8 +481,10 @@ def schedule(client, args, run_args, todo, out, records) -> bool:
             except TimeoutError:
                 bar.draw()  # the time goes on on a terminal
                 continue  # no case ended: look for workers that joined
-            for future in done:
-                name = running.pop(future)
+            ended = [(future, running.pop(future)) for future in done]
+            if waiting:
+                top_up()
+            for future, name in ended:
                 records[name] = record = record_of(future)
                 bar.done(name, record.pop("shown", None)
                          or record["status"] + (f": {record['error']}" if record.get("error") else ""))
@@ -526,5 +585,16 @@ def main(argv=None) -> int:
         return EXIT_INTERRUPTED
 
 
+def exit_now(code: int):
+    """End the process without the interpreter's teardown of every module
+    Dask imported: 0.35–0.45 s after the index was written, in
+    which nothing is left to do (the cluster is closed, its processes
+    ended, every file closed) but which the user waits for. Output is
+    flushed first; only for the command, not when imported."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_now(main())

@@ -331,3 +331,45 @@ def test_a_local_cluster_shares_the_cores_among_its_workers():
 
     assert [sweep_dask.local_threads(w, 8) for w in (1, 2, 3, 8, 16)] == [8, 4, 2, 1, 1]
     assert sweep_dask.local_threads(2, 2) == 1
+
+
+def test_the_dashboard_is_attached_when_first_asked_for(tmp_path):
+    """A LocalCluster's dashboard (Bokeh) is imported only on the first
+    request for one of its pages, and then serves them: /status, / (which
+    sends the browser to /status), while the scheduler's own routes answer
+    from the start and an unknown page is a 404, not a loop of redirects.
+    In a Python of its own, so that no other test's import of the dashboard
+    counts."""
+    script = tmp_path / "dashboard.py"
+    script.write_text(
+        "import argparse, json, sys, urllib.error, urllib.request\n"
+        f"sys.path.insert(0, {str(ROOT / 'scripts')!r})\n"
+        "import sweep_dask\n"
+        "def loaded():\n"
+        "    return 'distributed.dashboard.scheduler' in sys.modules\n"
+        "def get(url):\n"
+        "    try:\n"
+        "        with urllib.request.urlopen(url, timeout=30) as r:\n"
+        "            return [r.status, r.geturl(), r.read().decode()]\n"
+        "    except urllib.error.HTTPError as e:\n"
+        "        return [e.code, url, '']\n"
+        "if __name__ == '__main__':\n"
+        "    args = argparse.Namespace(scheduler=None, workers=1, dashboard='127.0.0.1:0', retries=0)\n"
+        "    with sweep_dask.connect(args) as client:\n"
+        "        status = client.dashboard_link\n"
+        "        base = status.removesuffix('/status')\n"
+        "        seen = {'health': get(base + '/health'), 'before': client.run_on_scheduler(loaded)}\n"
+        "        seen['status'] = get(status)\n"
+        "        seen['after'] = client.run_on_scheduler(loaded)\n"
+        "        seen.update(root=get(base + '/'), tasks=get(base + '/tasks'), unknown=get(base + '/no-such-page'))\n"
+        "    print(json.dumps(seen))\n")
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    assert seen["health"][0] == 200 and seen["health"][2] == "ok"
+    assert seen["before"] is False and seen["after"] is True
+    for page in ("status", "root", "tasks"):
+        code, url, body = seen[page]
+        assert code == 200 and "Dask" in body and "Bokeh" in body, (page, code, url, body[:300])
+    assert seen["root"][1].endswith("/status")
+    assert seen["unknown"][0] == 404
