@@ -170,7 +170,8 @@ def parse_args(argv):
                    "--workers, as `landing-fsi sweep -j N` shares them; on --scheduler: the binary's, "
                    "every core of the worker's machine); results do not depend on it")
     p.add_argument("--dashboard", metavar="HOST:PORT", default="127.0.0.1:8787",
-                   help="LocalCluster dashboard address (default 127.0.0.1:8787; port 0: any free port)")
+                   help="LocalCluster dashboard address (default 127.0.0.1:8787; port 0: any free port); "
+                   "its pages are loaded on the first visit")
     args = p.parse_args(argv)
     if args.workers is not None and args.workers < 1:
         p.error("--workers: must be at least 1")
