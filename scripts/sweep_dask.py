@@ -94,6 +94,30 @@ def part_prefix(archive: str) -> str:
     return f".{archive}."
 
 
+def run_environment() -> dict[str, str]:
+    """The environment of a case's run: this worker's, less what Dask's
+    nanny set for the worker's own Python before starting it
+    (`distributed.nanny.pre-spawn-environ`, where the value is still the
+    one it set). Above all MALLOC_TRIM_THRESHOLD_=65536, which has glibc
+    hand memory back to the system at each free of more than 64 KiB: a
+    60 s §7.2 run then took 6× the page faults (24 800 against 4 000), its
+    read-back for the index 9× (44 800 against 4 800) and 15–20 % more
+    time, and a Dask sweep of such cases on 2 cores used 2.8–4.8 CPU-s more
+    than `landing-fsi sweep` (scripts/bench_sweep_dask.py). The BLAS and
+    OpenMP thread counts it sets do not concern the binary; they go too.
+    A LocalCluster's nannies set them in the client's own environment as
+    well (at each worker's start), so the client's calls of the binary
+    take this too; before Dask is imported there is nothing to take out."""
+    env = dict(os.environ)
+    dask = sys.modules.get("dask")
+    if dask is None:
+        return env
+    for name, value in (dask.config.get("distributed.nanny.pre-spawn-environ", None) or {}).items():
+        if value is not None and env.get(name) == str(value):
+            del env[name]
+    return env
+
+
 def run_case(binary: str, run_args: list[str], case: dict, out_dir: str, threads: int | None) -> dict:
     """Run one planned case with the binary on this worker; its record for
     `landing-fsi sweep --index-from`. Raises CaseLost when the run was killed."""
@@ -109,8 +133,9 @@ def run_case(binary: str, run_args: list[str], case: dict, out_dir: str, threads
         command = [exe, "run", str(config), "-o", str(part), "-q", *run_args]
         if threads is not None:
             command += ["--threads", str(threads)]
+        env = run_environment()
         try:
-            proc = subprocess.run(command, capture_output=True, text=True, preexec_fn=die_with_parent())
+            proc = subprocess.run(command, capture_output=True, text=True, env=env, preexec_fn=die_with_parent())
         except BaseException:
             part.unlink(missing_ok=True)
             raise
@@ -125,7 +150,7 @@ def run_case(binary: str, run_args: list[str], case: dict, out_dir: str, threads
             # while other cases run rather than for every case at the end; the
             # index falls back to reading the archive if this fails.
             head = subprocess.run([exe, "sweep", "--headline", str(final)], capture_output=True,
-                                  text=True, preexec_fn=die_with_parent())
+                                  text=True, env=env, preexec_fn=die_with_parent())
             if head.returncode == 0:
                 try:
                     record["headline"] = json.loads(head.stdout)
@@ -205,7 +230,7 @@ def client_binary(binary: str | None) -> str:
 
 
 def landing_fsi(exe: str, *args) -> subprocess.CompletedProcess:
-    return subprocess.run([exe, *map(str, args)], capture_output=True, text=True)
+    return subprocess.run([exe, *map(str, args)], capture_output=True, text=True, env=run_environment())
 
 
 def sweep_plan(exe: str, sweep: pathlib.Path, out: pathlib.Path) -> dict:

@@ -373,3 +373,33 @@ def test_the_dashboard_is_attached_when_first_asked_for(tmp_path):
         assert code == 200 and "Dask" in body and "Bokeh" in body, (page, code, url, body[:300])
     assert seen["root"][1].endswith("/status")
     assert seen["unknown"][0] == 404
+
+
+def test_runs_do_not_inherit_the_environment_dask_sets_for_its_workers(binary, tmp_path):
+    """Dask's nannies set MALLOC_TRIM_THRESHOLD_=65536 (and BLAS thread
+    counts) for their workers' Python (`distributed.nanny.pre-spawn-environ`),
+    and in the client's process too; the binary's runs, read-backs and index
+    get the environment without them (with it, a run took 6× the page
+    faults), while a value the user set is theirs and is kept. Seen through
+    a --binary wrapper that writes each call's environment down."""
+    log = tmp_path / "env.log"
+    wrapper = tmp_path / "landing-fsi"
+    wrapper.write_text("#!/bin/sh\n"
+                       f"echo \"$1 ${{MALLOC_TRIM_THRESHOLD_-unset}} ${{OMP_NUM_THREADS-unset}}\" >> {log}\n"
+                       f"exec {binary} \"$@\"\n")
+    wrapper.chmod(0o755)
+    sweep = write_sweep(tmp_path / "two.json", base_config(), [{"name": "a"}, {"name": "b"}])
+    seen = {}
+    for user in (None, "131072"):
+        log.unlink(missing_ok=True)
+        env = {k: v for k, v in os.environ.items() if k not in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")}
+        if user:
+            env["MALLOC_TRIM_THRESHOLD_"] = user
+        r = subprocess.run([str(SWEEP_DASK), sweep, "-o", tmp_path / f"out-{user}", "--workers", "2",
+                            "--binary", wrapper, "--dashboard", "127.0.0.1:0"],
+                           capture_output=True, text=True, timeout=120, env=dict(env, LANDING_PYTHON=sys.executable))
+        assert r.returncode == 0, r.stderr
+        seen[user] = sorted(log.read_text().splitlines())
+    # The plan, two runs, their two read-backs (`sweep --headline`) and the index.
+    assert seen[None] == ["run unset unset"] * 2 + ["sweep unset unset"] * 4, seen[None]
+    assert seen["131072"] == ["run 131072 unset"] * 2 + ["sweep 131072 unset"] * 4, seen["131072"]
