@@ -102,8 +102,9 @@ def run_environment() -> dict[str, str]:
     hand memory back to the system at each free of more than 64 KiB: a
     60 s §7.2 run then took 6× the page faults (24 800 against 4 000), its
     read-back for the index 9× (44 800 against 4 800) and 15–20 % more
-    time, and a Dask sweep of such cases on 2 cores used 2.8–4.8 CPU-s more
-    than `landing-fsi sweep` (scripts/bench_sweep_dask.py). The BLAS and
+    time; a Dask sweep of such cases on 2 cores used 1.075–1.168× the CPU
+    time of `landing-fsi sweep`, and 1.023–1.031× without it (best runs of
+    four bench runs before and three after, scripts/bench_sweep_dask.py). The BLAS and
     OpenMP thread counts it sets do not concern the binary; they go too.
     A LocalCluster's nannies set them in the client's own environment as
     well (at each worker's start), so the client's calls of the binary
@@ -247,16 +248,16 @@ def sweep_plan(exe: str, sweep: pathlib.Path, out: pathlib.Path) -> dict:
 
 #: Dask's housekeeping, slowed down for tasks that each wait minutes on a
 #: subprocess: the statistical profiler (it samples every thread every
-#: 10 ms), the event-loop tick (20 ms), the system and memory monitors and
-#: work stealing (the client hands out no more cases than there are task
-#: threads: there is nothing to steal).
+#: 10 ms), the event-loop tick (20 ms), the system monitor and work
+#: stealing (the client hands out no more cases than there are task
+#: threads: there is nothing to steal). (A LocalCluster's memory monitors
+#: are off altogether: `memory_limit=0` in `_connect`.)
 #: An idle 2-worker LocalCluster uses 0.09–0.13 CPU-second per second with
 #: Dask's defaults, 0.014–0.024 with these and LOCAL (scripts/bench_sweep_dask.py).
 QUIET = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
     "distributed.admin.system-monitor.interval": "2s",
-    "distributed.worker.memory.monitor-interval": "1s",
     "distributed.scheduler.work-stealing": False,
 }
 
@@ -370,7 +371,7 @@ def lazy_dashboard(dask_scheduler):
     against 0.61–0.71 s without (three paired starts on the 2-core
     machine); attached once the first cases ran, it took its CPU from them.
     Here it is paid by whoever opens the dashboard, once, in the first page
-    load (0.7–0.8 s, scripts/bench_sweep_dask.py). Runs on the
+    load (0.7–0.9 s, scripts/bench_sweep_dask.py). Runs on the
     scheduler's event loop (`Client.run_on_scheduler`), as does the
     handler, which attaches the pages as the Scheduler does when started
     with them."""
