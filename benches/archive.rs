@@ -6,7 +6,7 @@
 
 use landing_fsi::archive::{ArchiveOptions, ArchiveReader, ArchiveWriter, Compressor};
 use landing_fsi::observe::Discard;
-use landing_fsi::{Config, Model, Simulation};
+use landing_fsi::{Model, Simulation};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -15,7 +15,7 @@ fn main() {
         .skip(1)
         .find_map(|a| a.parse().ok())
         .unwrap_or(3);
-    let config = Config::paper();
+    let config = landing_fsi::plan::paper();
     let path = std::env::temp_dir().join(format!("landing-fsi-bench-{}.mcap", std::process::id()));
     let (mut plain, mut archived) = (Vec::new(), Vec::new());
     let mut bytes = 0;

@@ -9,7 +9,7 @@
 //! but the diff. `cargo bench --bench diff [-- REPEATS]`.
 
 use landing_fsi::archive::ArchiveStream;
-use landing_fsi::diff::{diff, DiffOptions};
+use landing_fsi::tools::diff::{diff, DiffOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;

@@ -6,7 +6,7 @@
 
 use landing_fsi::config::{GearContact, GearSpec, GearUnit};
 use landing_fsi::observe::Discard;
-use landing_fsi::{Config, Model, Simulation};
+use landing_fsi::{Model, Simulation};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -22,7 +22,7 @@ fn main() {
         .skip(1)
         .find_map(|a| a.parse().ok())
         .unwrap_or(7);
-    let one = Config::paper();
+    let one = landing_fsi::plan::paper();
     let mut three = one.clone();
     let unit = |name: &str, position: f64, k: f64, c: f64| GearUnit {
         name: name.into(),

@@ -87,7 +87,7 @@ fn side_by_side(title: &str, c: &Config, reps: usize) {
 }
 
 fn paper_with(nf: usize) -> Config {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = nf;
     c
 }
@@ -141,6 +141,10 @@ fn main() {
         side_by_side("moving load (examples/moving-load-100m.json)", &c, reps);
     }
     if want("paper") {
-        side_by_side("§7.2 (examples/paper-7.2.json)", &Config::paper(), reps);
+        side_by_side(
+            "§7.2 (examples/paper-7.2.json)",
+            &landing_fsi::plan::paper(),
+            reps,
+        );
     }
 }

@@ -3,7 +3,7 @@
 //! solver [-- REPEATS]`.
 
 use landing_fsi::observe::Discard;
-use landing_fsi::{Config, Model, Simulation};
+use landing_fsi::{Model, Simulation};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -12,7 +12,7 @@ fn main() {
         .skip(1)
         .find_map(|a| a.parse().ok())
         .unwrap_or(3);
-    let config = Config::paper();
+    let config = landing_fsi::plan::paper();
     println!(
         "§7.2: N = {} elements, {} steps, {} threads",
         2 * config.water.free_surface_elements_per_side + config.water.interface_elements,

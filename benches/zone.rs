@@ -6,15 +6,14 @@
 //! R(λ) over the band; `cargo bench --bench zone -- cost` times the step.
 
 use landing_fsi::config::{AbsorbingZone, WaterOperator, ZoneForm, ZoneRamp};
-use landing_fsi::zone::forced_heave;
-use landing_fsi::Config;
+use landing_fsi::tools::zone_reflection::forced_heave;
 use std::f64::consts::PI;
 
 /// The §7.2 platform forced in heave at wavelength λ, on a free surface of
 /// elements `el` long reaching a zone of length `la` (m) after a window of
 /// 2.5 λ beyond one λ from the beam.
 fn case(el: f64, la: f64, lambda: f64, zone: Option<(f64, ZoneForm, ZoneRamp)>) -> (f64, f64, f64) {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.log_kernel_length = None;
     c.water.free_surface_element_length = Some(el);
     let g = c.gravity;
@@ -91,9 +90,9 @@ fn main() {
         "growth" => {
             // σ of the paper's mesh with ln r in metres, with and without a zone.
             use landing_fsi::config::WettedSurface;
-            use landing_fsi::fluid::free_surface_growth_rate_with;
-            use landing_fsi::mesh::Mesh;
-            use landing_fsi::zone::ZoneRates;
+            use landing_fsi::water::mesh::Mesh;
+            use landing_fsi::water::stability::free_surface_growth_rate_with;
+            use landing_fsi::water::zone::ZoneRates;
             let nf: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
             let la: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(60.0);
             let ratio: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1.3);
@@ -124,7 +123,7 @@ fn main() {
             // by side: the §7.2 mesh (N_f = 1000 per side) with a 60 m zone
             // (160 elements) and with a 150 m one (400 elements).
             for (nf, la) in [(1000usize, 60.0), (1000, 150.0), (400, 60.0)] {
-                let mut c = Config::paper();
+                let mut c = landing_fsi::plan::paper();
                 c.water.free_surface_elements_per_side = nf;
                 c.water.log_kernel_length = None;
                 println!(
@@ -146,13 +145,13 @@ fn main() {
                         form: None,
                         ramp: None,
                     });
-                    let c = c.validated().expect("valid");
+                    let c = landing_fsi::plan::resolve(c).expect("valid");
                     let t0 = std::time::Instant::now();
                     let model = landing_fsi::Model::new(&c).expect("model");
                     let setup = t0.elapsed().as_secs_f64();
                     let water = &model.water;
-                    let mut state = landing_fsi::fluid::WaterState::rest(water.len());
-                    let mut work = water.work();
+                    let mut state = landing_fsi::water::WaterState::rest(water.mesh.len());
+                    let mut work = water.line_work();
                     let m = model.structure.floating.len();
                     let mut q = vec![0.0; m];
                     let q_old = vec![0.0; m];
@@ -184,7 +183,7 @@ fn main() {
             // surfaces, every 5th step, as columns t, long, short + zone, short.
             use landing_fsi::config::WettedSurface;
             let run = |nf: usize, la: Option<f64>| {
-                let mut c = Config::paper();
+                let mut c = landing_fsi::plan::paper();
                 c.touchdown.x = 0.0;
                 c.touchdown.vx = 0.0;
                 c.touchdown.ax = 0.0;

@@ -26,7 +26,7 @@ positions X in metres.
 
 `spectral_peak` measures a signal's dominant frequency (Hann window,
 zero-padded FFT, parabolic refinement of the peak) under the rules of
-src/analysis.rs: no frequency, and the reason, when the strongest ordinate is
+src/numerics/spectrum.rs: no frequency, and the reason, when the strongest ordinate is
 on the band's edge, or when the peak is not PEAK_TO_FLOOR times the
 spectrum's median power (0 to Nyquist, outside the peak's main lobe).
 The sweep figures give each case's frequency (or "no clear peak") in their
@@ -79,7 +79,7 @@ PARAMETERS = {
 # Frequency
 
 
-PEAK_TO_FLOOR = 20.0  # as src/analysis.rs: noise alone exceeds it with probability ~1e-6 per bin
+PEAK_TO_FLOOR = 20.0  # as src/numerics/spectrum.rs: noise alone exceeds it with probability ~1e-6 per bin
 
 
 def spectral_peak(t, x, window=None, band=(0.05, 50.0), pad=16) -> dict:
@@ -125,7 +125,7 @@ def spectral_peak(t, x, window=None, band=(0.05, 50.0), pad=16) -> dict:
                          "the dominant peak is outside it")
         return out
     # the floor: the median power of the whole spectrum (0 to Nyquist) outside
-    # the peak's main lobe, ±2/T (as src/analysis.rs)
+    # the peak's main lobe, ±2/T (as src/numerics/spectrum.rs)
     lobe = 2.0 / (t[-1] - t[0])
     rest = np.abs(f - f[k]) > lobe
     if not rest.any():
@@ -321,7 +321,7 @@ def _histories(ax, ts, ys, labels, ylabel):
         ax.legend(fontsize=8)
 
 
-# Legend frequencies: the windows and bands of the sweep index (src/sweep.rs).
+# Legend frequencies: the windows and bands of the sweep index (src/tools/sweep.rs).
 # field -> (window start from the run's end [s], band [Hz], caption)
 FREQUENCY = {
     "mid_over_p0": (lambda end: 0.6 * end, (1.0, 5.0), "f: t ≥ 0.6 t_end, 1–5 Hz"),

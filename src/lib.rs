@@ -8,7 +8,7 @@
 //! opt-in, generalized-α).
 //!
 //! ```no_run
-//! use landing_fsi::{Config, Model, Simulation, observe::History};
+//! use landing_fsi::{Config, Model, Simulation, observe::history::History};
 //! use std::sync::atomic::AtomicBool;
 //! let model = Model::new(&Config::paper())?;
 //! let mut history = History::default();
@@ -17,40 +17,33 @@
 //! # Ok::<(), anyhow::Error>(())
 //! ```
 //!
-//! Modules follow the physics: [`modes`] (dry beam modes), [`structure`]
-//! (modal matrices), [`gear`] (the gear units and their contact law),
-//! [`mesh`] / [`green`] / [`bem`] (the water's
-//! boundary, its Green function and matrices), [`fluid`] (the water's
-//! time stepping), [`scheme`] (Newmark's and generalized-α's weights),
-//! [`stepper`] (the coupled step), [`observe`]
-//! (what each step shows), [`design`] (bending moments, shear forces,
-//! accelerations and their envelopes), [`check`] (what a configuration
-//! implies).
+//! The modules are the layers of the model, each importing only from those
+//! above it in this list (docs/architecture.md; `tests/layers.rs` holds
+//! them to it):
+//!
+//! 1. [`config`]: the configuration as data, its parsing and its rules;
+//! 2. [`numerics`]: linear algebra, Toeplitz matrices, spectra;
+//! 3. [`structure`]: what floats and what lands, in modes; the gear; the motion;
+//! 4. [`water`]: the boundary, its kernels and operators, the absorbing zone;
+//! 5. [`plan`]: the defaults that follow from the physics, resolved;
+//! 6. [`time`]: the time scheme, what is fixed for a run, the coupled step;
+//! 7. [`observe`]: what each step shows, and the run loop that shows it;
+//! 8. [`archive`]: the MCAP run archive, written and read;
+//! 9. [`tools`]: check, diff, sweep.
+//!
+//! The command line (`src/main.rs`, `src/cli/`) is a thin layer over these.
 
-pub mod analysis;
 pub mod archive;
-pub mod bem;
-pub mod check;
 pub mod config;
-pub mod design;
-pub mod diff;
-pub mod fast;
-pub mod fluid;
-pub mod gear;
-pub mod green;
-pub mod kinematics;
-pub mod linalg;
-pub mod mesh;
-pub mod modes;
+pub mod numerics;
 pub mod observe;
-pub mod scheme;
-pub mod steady;
-pub mod stepper;
+pub mod plan;
 pub mod structure;
-pub mod sweep;
-pub mod toeplitz;
-pub mod zone;
+pub mod time;
+pub mod tools;
+pub mod water;
 
 pub use config::Config;
+pub use observe::run::Simulation;
 pub use observe::{Frame, Observer, RunEnd};
-pub use stepper::{Model, ModelError, Simulation};
+pub use time::model::{Model, ModelError};

@@ -1,4 +1,4 @@
-//! The absorbing zone on the truncated free surface (D12, src/zone.rs):
+//! The absorbing zone on the truncated free surface (D12, src/water/zone.rs):
 //! both water operators give the same step with it, it is refused where it
 //! cannot work, it absorbs the waves it is meant for (reflection < 2 %), it
 //! makes a short free surface behave like a long one, its energy closes
@@ -10,7 +10,7 @@ use common::run_with;
 use landing_fsi::config::{
     AbsorbingZone, SchemeName, WaterOperator, WettedSurface, ZoneForm, ZoneRamp,
 };
-use landing_fsi::zone::forced_heave;
+use landing_fsi::tools::zone_reflection::forced_heave;
 use landing_fsi::Config;
 use std::f64::consts::PI;
 
@@ -90,7 +90,7 @@ fn dense_and_fast_operators_agree_with_the_zone() {
             true,
         ),
     ] {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         if alpha {
             generalized_alpha(&mut c);
         }
@@ -132,7 +132,7 @@ fn dense_and_fast_operators_agree_with_the_zone() {
 /// equilibrium), every `stride`-th step over `end` s, on `nf` free-surface
 /// elements per side with or without a zone of `la` m.
 fn release(nf: usize, la: Option<f64>, end: f64, r0: Option<f64>) -> (Vec<f64>, Vec<f64>) {
-    let mut c = common::parked(Config::paper(), 0.0);
+    let mut c = common::parked(landing_fsi::plan::paper(), 0.0);
     c.water.wetted_surface = WettedSurface::Closed;
     c.water.log_kernel_length = r0;
     c.water.free_surface_elements_per_side = nf;
@@ -167,7 +167,7 @@ fn release(nf: usize, la: Option<f64>, end: f64, r0: Option<f64>) -> (Vec<f64>, 
 #[test]
 fn heave_release_short_surface_with_zone_matches_a_long_one() {
     let r0 = Some(15.0 + 2.0 * 1600.0 * 0.375);
-    let mut c = common::parked(Config::paper(), 0.0);
+    let mut c = common::parked(landing_fsi::plan::paper(), 0.0);
     c.water.wetted_surface = WettedSurface::Closed;
     c.water.log_kernel_length = r0;
     let model = landing_fsi::Model::new(&c).expect("model");
@@ -197,7 +197,7 @@ fn heave_release_short_surface_with_zone_matches_a_long_one() {
 /// then λ/4 and the zone; Δt = T/40; run until the wave has been to the
 /// far end and back twice, the last 6 periods sampled.
 fn reflection(el: f64, la: f64, lambda: f64, with_zone: bool, alpha: bool) -> f64 {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     if alpha {
         generalized_alpha(&mut c);
     }
@@ -259,7 +259,7 @@ fn zone_reflects_less_than_two_percent_over_its_band() {
 #[test]
 fn energy_balance_closes_with_the_zone() {
     let run = |nf: usize, z: Option<AbsorbingZone>| {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         c.water.wetted_surface = WettedSurface::Closed;
         c.water.log_kernel_length = None;
         c.water.free_surface_elements_per_side = nf;
@@ -309,7 +309,9 @@ fn paper_with_zone(zone: serde_json::Value) -> Result<Config, String> {
     let mut doc: serde_json::Value =
         serde_json::from_str(landing_fsi::config::PAPER_7_2).expect("the paper case");
     doc["water"]["absorbing_zone"] = zone;
-    Config::from_json(&doc.to_string()).map_err(|e| e.to_string())
+    Config::from_json(&doc.to_string())
+        .and_then(landing_fsi::plan::resolve)
+        .map_err(|e| e.to_string())
 }
 
 /// Refused, naming field, value and rule: negative or zero length or
@@ -374,12 +376,12 @@ fn zone_refusals_and_defaults() {
 /// stabilise a negative stiffness, and leaves σ > 0 (docs/validation.md).
 #[test]
 fn check_reports_no_growing_mode_with_the_zone() {
-    let c = Config::paper();
+    let c = landing_fsi::plan::paper();
     assert_eq!(c.water.log_kernel_length, Some(1.0));
-    let without = landing_fsi::check::CheckReport::new(&c);
+    let without = landing_fsi::tools::check::CheckReport::new(&c);
     let sigma0 = without.kernel_growth_rate.expect("reported");
     let c = paper_with_zone(serde_json::json!({ "length": 60.0 })).expect("valid");
-    let with = landing_fsi::check::CheckReport::new(&c);
+    let with = landing_fsi::tools::check::CheckReport::new(&c);
     let sigma = with.kernel_growth_rate.expect("reported");
     println!("σ without the zone {sigma0:.4} 1/s, with it {sigma:.3e} 1/s");
     assert!(sigma0 > 0.06);
@@ -396,14 +398,14 @@ fn check_reports_no_growing_mode_with_the_zone() {
 #[test]
 fn check_warns_of_a_zone_too_short_for_the_run() {
     let make = |length: f64| {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         c.water.free_surface_elements_per_side = 20;
         c.water.log_kernel_length = None;
         c.water.absorbing_zone = Some(zone(length));
         c.time.end = 20.0;
-        c.validated().expect("valid")
+        landing_fsi::plan::resolve(c).expect("valid")
     };
-    let r = landing_fsi::check::CheckReport::new(&make(1.0));
+    let r = landing_fsi::tools::check::CheckReport::new(&make(1.0));
     let z = r.absorbing_zone.as_ref().expect("zone");
     assert!((z.distance - 6.5).abs() < 1e-9 && z.shortest_reaching < 0.3);
     let w: Vec<_> = r
@@ -418,7 +420,7 @@ fn check_warns_of_a_zone_too_short_for_the_run() {
         "{}",
         w[0]
     );
-    let r = landing_fsi::check::CheckReport::new(&make(5.0));
+    let r = landing_fsi::tools::check::CheckReport::new(&make(5.0));
     assert!(
         r.warnings.iter().all(|w| w.kind != "zone_too_short"),
         "{:?}",
@@ -436,7 +438,7 @@ fn check_warns_of_a_zone_too_short_for_the_run() {
 #[test]
 fn zone_stops_the_slow_growth_on_a_short_surface() {
     let swing = |z: Option<f64>| {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         c.water.log_kernel_length = None;
         c.water.wetted_surface = WettedSurface::Closed;
         c.water.free_surface_elements_per_side = 100;

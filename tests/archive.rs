@@ -379,7 +379,7 @@ fn existing_output_needs_force() {
 }
 
 fn long_run(name: &str) -> (PathBuf, std::process::Child) {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = 200;
     c.touchdown.vx = 0.0;
     c.touchdown.ax = 0.0;
@@ -663,7 +663,7 @@ fn info_describes_or_refuses() {
 fn step_must_be_whole_nanoseconds() {
     let mut c = small();
     c.time.step = 1.0e-3 / 3.0;
-    let errors = c.validated().unwrap_err();
+    let errors = landing_fsi::plan::resolve(c).unwrap_err();
     assert!(errors.to_string().contains("time.step") && errors.to_string().contains("nanoseconds"));
 }
 

@@ -5,12 +5,12 @@
 //! reference.
 
 use faer::Mat;
-use landing_fsi::bem::{layers, Mirror, MirrorLayers};
 use landing_fsi::config::{GtildeRule, WettedSurface};
-use landing_fsi::fluid::gtilde;
-use landing_fsi::green::{element_integrals, Rule};
-use landing_fsi::mesh::{Element, ElementKind, Mesh, Point};
-use landing_fsi::modes::BeamModes;
+use landing_fsi::structure::beam_modes::BeamModes;
+use landing_fsi::water::bem::{layers, Mirror, MirrorLayers};
+use landing_fsi::water::green::{element_integrals, Rule};
+use landing_fsi::water::gtilde::gtilde;
+use landing_fsi::water::mesh::{Element, ElementKind, Mesh, Point};
 use std::f64::consts::PI;
 
 // ---------------------------------------------------------------- helpers

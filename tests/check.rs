@@ -1,4 +1,4 @@
-//! `landing-fsi check` warnings (`landing_fsi::check::warnings`): what they
+//! `landing-fsi check` warnings (`landing_fsi::tools::check::warnings`): what they
 //! flag, the fields they name, that they do not refuse, that the §7.2
 //! case's warnings are its landing-beam modes above Nyquist and the waves
 //! its structure radiates, shorter than 4 free-surface elements, and what
@@ -6,7 +6,7 @@
 mod common;
 
 use common::{bin, run_with, small};
-use landing_fsi::check::{warnings, CheckReport};
+use landing_fsi::tools::check::{warnings, CheckReport};
 use landing_fsi::Config;
 use serde_json::{json, Value};
 use std::f64::consts::PI;
@@ -24,7 +24,7 @@ fn kinds(c: &Config) -> Vec<&'static str> {
 /// radiates, shorter than 4 free-surface elements (below).
 #[test]
 fn the_paper_case_warns_of_its_landing_modes_above_nyquist_and_radiated_waves() {
-    let c = Config::paper();
+    let c = landing_fsi::plan::paper();
     assert_eq!(kinds(&c), ["radiated_wave", "nyquist_landing"]);
     let w = &warnings(&c)[1];
     let f = |bl: f64| bl * bl * (200.0f64 / 20.0).sqrt() / (2.0 * PI);
@@ -61,7 +61,9 @@ fn the_paper_case_warns_of_its_landing_modes_above_nyquist_and_radiated_waves() 
 }
 
 fn valid(c: &Config) -> Config {
-    Config::from_json(&serde_json::to_string(c).unwrap()).expect("valid")
+    Config::from_json(&serde_json::to_string(c).unwrap())
+        .and_then(landing_fsi::plan::resolve)
+        .expect("valid")
 }
 
 /// The waves the structure radiates at its own frequencies, deep water
@@ -75,8 +77,8 @@ fn valid(c: &Config) -> Config {
 /// (bending changes it by about k/(m_l l ω₁²) = 2e-7 there: 1e-6).
 #[test]
 fn radiated_waves_have_their_deep_water_lengths() {
-    let c = Config::paper();
-    let r = landing_fsi::check::radiated_waves(&c);
+    let c = landing_fsi::plan::paper();
+    let r = landing_fsi::tools::check::radiated_waves(&c);
     assert_eq!(r.len(), 2, "{r:?}");
     assert!((r[0].frequency - 14.0 / (2.0 * PI)).abs() < 1e-12 * r[0].frequency);
     assert!((r[0].wavelength - 2.0 * PI * 0.05).abs() < 1e-12, "{r:?}");
@@ -86,7 +88,7 @@ fn radiated_waves_have_their_deep_water_lengths() {
 
     let mut rigid = c.clone();
     rigid.landing_beam.bending_stiffness *= 1e6;
-    let r = landing_fsi::check::radiated_waves(&valid(&rigid));
+    let r = landing_fsi::tools::check::radiated_waves(&valid(&rigid));
     let lambda = 2.0 * PI * 9.8 * 20.0 / 2e4;
     assert!(
         (r[1].wavelength / lambda - 1.0).abs() < 1e-6,
@@ -124,14 +126,14 @@ fn radiated_waves_have_their_deep_water_lengths() {
 /// Δt = 0.25 s (2 Hz) leaves neither, and there is no warning.
 #[test]
 fn radiated_waves_stop_at_the_nyquist_frequency() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.time.step = 0.2;
-    let r = landing_fsi::check::radiated_waves(&valid(&c));
+    let r = landing_fsi::tools::check::radiated_waves(&valid(&c));
     assert_eq!(r.len(), 1, "{r:?}");
     assert!((r[0].wavelength - 2.0 * PI * 0.05).abs() < 1e-12);
     c.time.step = 0.25;
     let c = valid(&c);
-    assert!(landing_fsi::check::radiated_waves(&c).is_empty());
+    assert!(landing_fsi::tools::check::radiated_waves(&c).is_empty());
     assert!(!kinds(&c).contains(&"radiated_wave"));
 }
 
@@ -142,12 +144,12 @@ fn radiated_waves_stop_at_the_nyquist_frequency() {
 /// 0.079 m warns and asks for ≤ 0.07854 m.
 #[test]
 fn a_fine_free_surface_carries_the_radiated_waves() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.gear.single_mut().unwrap().stiffness = 200.0;
     c.water.interface_elements = 200;
     c.water.free_surface_element_length = Some(0.078);
     let fine = valid(&c);
-    let r = landing_fsi::check::radiated_waves(&fine);
+    let r = landing_fsi::tools::check::radiated_waves(&fine);
     assert!(r[1].wavelength > 5.0, "{r:?}");
     assert!(
         !kinds(&fine).contains(&"radiated_wave"),
@@ -172,7 +174,7 @@ fn a_fine_free_surface_carries_the_radiated_waves() {
 /// from the file) span the beam and pass.
 #[test]
 fn output_points_on_part_of_the_beam_are_flagged() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.floating_beam.length = 60.0;
     c.water.interface_elements = 160;
     c.output.floating_points = Some(vec![-7.5, -3.75, 0.0, 3.75, 7.5]);
@@ -224,11 +226,13 @@ fn modes_above_nyquist_flip_sign_from_step_to_step() {
 /// each implausibility named with its fields, and the run is not refused.
 #[test]
 fn a_floating_beam_in_millimetres_is_flagged() {
-    let mut c = Config::paper();
+    // The paper's case resolved (its output points along 15 m), then the
+    // length typed in millimetres.
+    let mut c = landing_fsi::plan::paper();
     c.floating_beam.length = 60000.0;
     c.water.interface_elements = 160;
     c.water.free_surface_element_length = Some(0.375);
-    let c = Config::from_json(&serde_json::to_string(&c).unwrap()).expect("valid");
+    let c = valid(&c);
     let w = warnings(&c);
     let k: Vec<&str> = w.iter().map(|w| w.kind).collect();
     assert_eq!(
@@ -239,7 +243,7 @@ fn a_floating_beam_in_millimetres_is_flagged() {
             "elements_per_wave",
             "radiated_wave",
             "nyquist_landing",
-            // Config::paper()'s resolved ±7.5 m points kept on a 60 km beam.
+            // landing_fsi::plan::paper()'s resolved ±7.5 m points kept on a 60 km beam.
             "output_points_cover"
         ]
     );
@@ -269,23 +273,17 @@ fn a_floating_beam_in_millimetres_is_flagged() {
         .contains("\nwarning         interface elements (375 m = L/N_S)"));
 
     // The threshold: an element ratio of exactly 4 passes, just above warns.
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_element_length = Some(0.375 * 4.0);
-    assert!(
-        !kinds(&Config::from_json(&serde_json::to_string(&c).unwrap()).unwrap())
-            .contains(&"element_ratio")
-    );
+    assert!(!kinds(&valid(&c)).contains(&"element_ratio"));
     c.water.free_surface_element_length = Some(0.375 * 4.001);
-    assert!(
-        kinds(&Config::from_json(&serde_json::to_string(&c).unwrap()).unwrap())
-            .contains(&"element_ratio")
-    );
+    assert!(kinds(&valid(&c)).contains(&"element_ratio"));
 }
 
 /// a_X > 0 is stated as an accelerating roll-out.
 #[test]
 fn an_accelerating_rollout_is_stated() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.touchdown.ax = 0.4;
     let w = warnings(&c);
     let a = w

@@ -15,7 +15,7 @@ fn temp(name: &str) -> PathBuf {
 }
 
 fn small() -> Config {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = 200;
     c.time.end = 0.5;
     c
@@ -172,7 +172,7 @@ fn blow_up_stops_with_step_and_cause() {
 /// 130, and the history is complete up to that step (every row whole).
 #[test]
 fn interrupt_leaves_a_complete_history() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = 200;
     c.touchdown.vx = 0.0;
     c.touchdown.ax = 0.0;

@@ -1,5 +1,5 @@
 //! The configuration's contract: `schemas/config.schema.json` agrees with
-//! `src/config.rs` (fields, types, required, defaults, bounds), the shipped
+//! `src/config/` (fields, types, required, defaults, bounds), the shipped
 //! examples are valid, and the binary refuses every bad input with exit
 //! code 2 and a message naming the file, the field, the value and the rule.
 
@@ -31,14 +31,21 @@ fn validator() -> jsonschema::Validator {
 }
 
 /// The resolved configuration (every optional field filled in) as JSON.
+/// A configuration read as the binary reads it: parsed, its rules checked,
+/// its defaults resolved (`landing_fsi::plan`).
+fn parse(text: &str) -> Result<Config, landing_fsi::config::ConfigErrors> {
+    Config::from_json(text).and_then(landing_fsi::plan::resolve)
+}
+
 fn resolved(config: &Config) -> Value {
+    let config = landing_fsi::plan::resolve(config.clone()).expect("valid");
     serde_json::to_value(config).expect("config serialises")
 }
 
 /// The resolved paper case with every optional section present too (wing
 /// lift), so that every schema path has a value to probe.
 fn resolved_full() -> Value {
-    let mut full = resolved(&Config::paper());
+    let mut full = resolved(&landing_fsi::plan::paper());
     full["lift"] = json!({ "fraction": 0.5, "law": "speed-squared" });
     full["water"]["absorbing_zone"] =
         json!({ "length": 30.0, "strength": 0.9, "form": "both", "ramp": "quadratic" });
@@ -195,7 +202,7 @@ fn schema_validates_the_shipped_examples_and_their_resolved_forms() {
         let errors: Vec<String> = v.iter_errors(&doc).map(|e| e.to_string()).collect();
         assert!(errors.is_empty(), "{path}: {errors:?}");
         let text = std::fs::read_to_string(path).unwrap();
-        let config = Config::from_json(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let config = parse(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
         let full = resolved(&config);
         let errors: Vec<String> = v.iter_errors(&full).map(|e| e.to_string()).collect();
         assert!(errors.is_empty(), "{path} resolved: {errors:?}");
@@ -215,7 +222,7 @@ fn schema_validates_the_shipped_examples_and_their_resolved_forms() {
         remove(&mut doc, p);
     }
     assert!(v.is_valid(&doc));
-    Config::from_json(&doc.to_string()).expect("the minimal document is valid");
+    parse(&doc.to_string()).expect("the minimal document is valid");
 }
 
 #[test]
@@ -224,8 +231,8 @@ fn schema_properties_are_exactly_the_struct_fields() {
     let mut in_schema = BTreeSet::new();
     schema_paths(&s, "", &mut in_schema);
     for config in [
-        Config::paper(),
-        Config::from_json(&std::fs::read_to_string(CAR).unwrap()).unwrap(),
+        landing_fsi::plan::paper(),
+        parse(&std::fs::read_to_string(CAR).unwrap()).unwrap(),
     ] {
         let mut in_struct = BTreeSet::new();
         value_paths(&resolved(&config), "", &mut in_struct);
@@ -270,7 +277,7 @@ fn schema_properties_are_exactly_the_struct_fields() {
 #[test]
 fn schema_types_match_the_serialised_struct() {
     let s = schema();
-    let full = resolved(&Config::paper());
+    let full = resolved(&landing_fsi::plan::paper());
     let mut paths = BTreeSet::new();
     value_paths(&full, "", &mut paths);
     for p in &paths {
@@ -320,7 +327,7 @@ fn schema_types_match_the_serialised_struct() {
         assert_eq!(schema_node(&s, p)["enum"], json!(variants), "{p}");
         for v in variants {
             let text = paper_with(|d| set(d, p, json!(v)));
-            assert!(Config::from_json(&text).is_ok(), "{p} = {v} refused");
+            assert!(parse(&text).is_ok(), "{p} = {v} refused");
         }
     }
 }
@@ -347,7 +354,7 @@ fn schema_required_and_defaults_agree_with_serde() {
             set(&mut without, p, json!(false));
         }
         remove(&mut without, p);
-        let parsed = Config::from_json(&without.to_string());
+        let parsed = parse(&without.to_string());
         assert_eq!(
             parsed.is_ok(),
             !required,
@@ -357,7 +364,7 @@ fn schema_required_and_defaults_agree_with_serde() {
             defaults += 1;
             let mut with = full.clone();
             set(&mut with, p, d.clone());
-            let explicit = Config::from_json(&with.to_string());
+            let explicit = parse(&with.to_string());
             assert_eq!(
                 parsed, explicit,
                 "{p}: omitting it is not the same as writing the schema's default {d}"
@@ -375,9 +382,9 @@ fn schema_required_and_defaults_agree_with_serde() {
     time.remove("newmark_alpha");
     time.remove("newmark_delta");
     time.insert("scheme".into(), json!("generalized-alpha"));
-    let omitted = Config::from_json(&alpha.to_string()).expect("ρ∞ is optional");
+    let omitted = parse(&alpha.to_string()).expect("ρ∞ is optional");
     alpha["time"]["rho_infinity"] = json!(0.8);
-    assert_eq!(Config::from_json(&alpha.to_string()).unwrap(), omitted);
+    assert_eq!(parse(&alpha.to_string()).unwrap(), omitted);
     assert_eq!(
         omitted.time.rho_infinity,
         Some(landing_fsi::config::DEFAULT_RHO_INFINITY)
@@ -452,7 +459,7 @@ fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
             let mut doc = full.clone();
             set(&mut doc, p, probe.clone());
             let serde_ok = serde_json::from_value::<Config>(doc.clone()).is_ok();
-            let parsed = Config::from_json(&doc.to_string());
+            let parsed = parse(&doc.to_string());
             let config_ok = parsed.is_ok();
             let schema_ok = v.is_valid(&doc);
             // A rule on this field alone is one the schema expresses too.
@@ -560,7 +567,7 @@ fn schema_rejects_bad_documents() {
         let doc: Value = serde_json::from_str(text).unwrap();
         assert!(!v.is_valid(&doc), "schema accepts a document with {what}");
         assert!(
-            Config::from_json(text).is_err(),
+            parse(text).is_err(),
             "landing-fsi accepts a document with {what}"
         );
     }
@@ -571,7 +578,7 @@ fn schema_rejects_bad_documents() {
 #[test]
 fn car_running_example_reads_the_paper_per_unit_width() {
     let text = std::fs::read_to_string(CAR).unwrap();
-    let c = Config::from_json(&text).expect("the §7.1 example is valid");
+    let c = parse(&text).expect("the §7.1 example is valid");
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
     let (fb, lb, w) = (&c.floating_beam, &c.landing_beam, &c.water);
     assert!(close(fb.length, 9.75) && close(fb.thickness, 0.0545) && close(fb.draft, 0.0163));
@@ -598,7 +605,7 @@ fn car_running_example_reads_the_paper_per_unit_width() {
         c.gear.single().unwrap().free_length
     ));
     assert!(t.x < -0.8 * 0.5 * fb.length, "start near the left end");
-    let (lo, hi) = c.rollout().range(c.time.end);
+    let (lo, hi) = landing_fsi::structure::motion::Rollout::of(&c).range(c.time.end);
     assert!(-0.5 * fb.length <= lo && hi <= 0.5 * fb.length);
     assert!(close(hi - lo, 12.0 * 0.61));
     assert_eq!(c.steps(), 1000);
@@ -1124,9 +1131,11 @@ fn printed_config_is_valid_against_the_schema() {
         let doc: Value = serde_json::from_str(&out.stdout).expect("config prints JSON");
         let errors: Vec<String> = v.iter_errors(&doc).map(|e| e.to_string()).collect();
         assert!(errors.is_empty(), "{args:?}: {errors:?}");
-        let again = Config::from_json(&out.stdout).expect("the printed config reads back");
+        let again = Config::from_json(&out.stdout)
+            .and_then(landing_fsi::plan::resolve)
+            .expect("the printed config reads back");
         assert_eq!(
-            serde_json::to_value(again.written()).unwrap(),
+            serde_json::to_value(landing_fsi::plan::written(&again)).unwrap(),
             doc,
             "{args:?}: printing is not a fixed point"
         );
@@ -1136,7 +1145,9 @@ fn printed_config_is_valid_against_the_schema() {
 /// The meaning of a configuration without its words: resolved, with
 /// `description` and `$schema` cleared.
 fn meaning(text: &str) -> Config {
-    let mut c = Config::from_json(text).expect("valid");
+    let mut c = Config::from_json(text)
+        .and_then(landing_fsi::plan::resolve)
+        .expect("valid");
     c.description = None;
     c.schema = None;
     c
@@ -1176,14 +1187,14 @@ fn a_written_case_follows_edits() {
 
     let mut alpha = doc.clone();
     alpha["time"]["scheme"] = json!("generalized-alpha");
-    let c = Config::from_json(&alpha.to_string()).expect("switched by time.scheme alone");
+    let c = parse(&alpha.to_string()).expect("switched by time.scheme alone");
     assert_eq!(
         c.time.scheme_kind(),
         landing_fsi::config::TimeSchemeKind::GeneralizedAlpha { rho_infinity: 0.8 }
     );
     let mut long = doc.clone();
     long["floating_beam"]["length"] = json!(60.0);
-    let c = Config::from_json(&long.to_string()).unwrap();
+    let c = parse(&long.to_string()).unwrap();
     assert_eq!(
         c.output.floating_points.as_deref(),
         Some(&[-30.0, -15.0, 0.0, 15.0, 30.0][..])

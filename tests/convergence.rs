@@ -47,7 +47,7 @@ fn time_step_halving_converges_at_second_order() {
     let runs: Vec<_> = [1.0, 0.5, 0.25]
         .iter()
         .map(|&f| {
-            let mut c = Config::paper();
+            let mut c = landing_fsi::plan::paper();
             c.time.step = 0.005 * f;
             samples(&c)
         })
@@ -67,7 +67,7 @@ fn mesh_doubling_changes_shrink() {
     let runs: Vec<_> = [1, 2, 4]
         .iter()
         .map(|&r| {
-            let mut c = Config::paper();
+            let mut c = landing_fsi::plan::paper();
             c.water.interface_elements = 40 * r;
             c.water.free_surface_elements_per_side = 1000 * r;
             samples(&c)
@@ -102,7 +102,7 @@ fn generalized_alpha_converges_at_second_order() {
     let runs: Vec<_> = [1.0, 0.5, 0.25]
         .iter()
         .map(|&f| {
-            let mut c = Config::paper();
+            let mut c = landing_fsi::plan::paper();
             c.time.scheme = landing_fsi::config::SchemeName::GeneralizedAlpha;
             c.time.newmark_alpha = None;
             c.time.newmark_delta = None;

@@ -329,8 +329,8 @@ fn read_all(path: &Path, original: &Path) {
             }
         }
     }
-    let options = landing_fsi::diff::DiffOptions::default();
-    if let Ok(report) = landing_fsi::diff::diff(original, path, &options) {
+    let options = landing_fsi::tools::diff::DiffOptions::default();
+    if let Ok(report) = landing_fsi::tools::diff::diff(original, path, &options) {
         let _ = report.to_string();
     }
 }
@@ -483,8 +483,11 @@ fn the_sweeps_skip_check_on_damaged_archives() {
     let file = path.parent().unwrap().join("sweep.json");
     std::fs::write(&file, spec.to_string()).unwrap();
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let first = landing_fsi::sweep::run(&file, &dir, 1, false, &stop).expect("sweep");
-    assert_eq!(first[0].status, landing_fsi::sweep::Status::Completed);
+    let first = landing_fsi::tools::sweep::run(&file, &dir, 1, false, &stop).expect("sweep");
+    assert_eq!(
+        first[0].status,
+        landing_fsi::tools::sweep::Status::Completed
+    );
     let archive = dir.join("c.mcap");
     let bytes = std::fs::read(&archive).unwrap();
     let variants = variants(&bytes, 0x5eeb);
@@ -496,8 +499,9 @@ fn the_sweeps_skip_check_on_damaged_archives() {
         let (what, b) = &variants[rng.below(variants.len())];
         std::fs::write(&archive, b).unwrap();
         LARGEST.store(0, Ordering::Relaxed);
-        let outcome =
-            std::panic::catch_unwind(|| landing_fsi::sweep::run(&file, &dir, 1, false, &stop));
+        let outcome = std::panic::catch_unwind(|| {
+            landing_fsi::tools::sweep::run(&file, &dir, 1, false, &stop)
+        });
         let largest = LARGEST.load(Ordering::Relaxed);
         // A re-run allocates for its own model; the bound is the reading's.
         let Ok(Ok(index)) = outcome else {
@@ -507,7 +511,7 @@ fn the_sweeps_skip_check_on_damaged_archives() {
         let e = &index[0];
         *seen.entry(format!("{:?}", e.status)).or_insert(0) += 1;
         match e.status {
-            landing_fsi::sweep::Status::Failed => {
+            landing_fsi::tools::sweep::Status::Failed => {
                 let err = e.error.as_deref().unwrap_or("");
                 if err.lines().count() != 1 || !err.contains("c.mcap") {
                     failures.push(format!(
@@ -515,7 +519,7 @@ fn the_sweeps_skip_check_on_damaged_archives() {
                     ));
                 }
             }
-            landing_fsi::sweep::Status::Skipped => {
+            landing_fsi::tools::sweep::Status::Skipped => {
                 // Skipped: its results were read back from the damaged file
                 // (damage the readers do not use, e.g. the data section's
                 // copy of a schema): they must be the undamaged file's.
@@ -526,7 +530,7 @@ fn the_sweeps_skip_check_on_damaged_archives() {
                     failures.push(format!("{what}: skipped with other results"));
                 }
             }
-            landing_fsi::sweep::Status::Completed => {
+            landing_fsi::tools::sweep::Status::Completed => {
                 // Run again: the file was this case's unfinished attempt.
                 if !matches!(verify(&archive).verdict, Verdict::Whole) {
                     failures.push(format!("{what}: re-run left an archive verify refuses"));

@@ -1,4 +1,4 @@
-//! Design quantities (src/design.rs): the modes' second and third
+//! Design quantities (src/observe/design.rs): the modes' second and third
 //! derivatives, bending moment and shear force against closed forms and
 //! equilibrium, the landing beam's acceleration against its position, and
 //! the archive's envelopes against the archived steps.
@@ -6,10 +6,11 @@
 mod common;
 use common::*;
 use landing_fsi::archive::{ArchiveOptions, ArchiveReader, ArchiveWriter};
-use landing_fsi::design::{Design, DesignBasis, Envelope};
-use landing_fsi::green::Rule;
-use landing_fsi::modes::BeamModes;
+use landing_fsi::observe::design::{Design, Envelope};
 use landing_fsi::observe::{Fanout, Frame, Observation, Observer};
+use landing_fsi::structure::beam_modes::BeamModes;
+use landing_fsi::structure::sampling::DesignBasis;
+use landing_fsi::water::green::Rule;
 use landing_fsi::{Config, Model, Simulation};
 use serde_json::Value;
 use std::sync::atomic::AtomicBool;
@@ -198,7 +199,7 @@ fn static_modal(c: &Config, modes: &BeamModes, p: f64, xc: f64) -> Vec<f64> {
 /// moment under the load is below the exact one, and the 1 % counts.
 #[test]
 fn static_moment_converges_to_hetenyi() {
-    let c = Config::paper();
+    let c = landing_fsi::plan::paper();
     let fb = &c.floating_beam;
     let (ei, k) = (fb.bending_stiffness, c.water.density * c.gravity);
     let p = c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity;
@@ -609,7 +610,7 @@ fn summary_envelope_is_the_extreme_of_the_archived_steps() {
     // Every message carries the mid-point moment in the paper's scale.
     let fb0 = &msgs[fb][10];
     let ratio = fb0["moment_mid"].as_f64().unwrap() / fb0["moment_mid_over_f0d"].as_f64().unwrap();
-    assert!((ratio / model.scales.moment - 1.0).abs() < 1e-12);
+    assert!((ratio / landing_fsi::observe::Scales::of(&model.config).moment - 1.0).abs() < 1e-12);
 }
 
 /// An observer that keeps its own envelope, to compare with the archive's.
@@ -738,7 +739,7 @@ fn largest_floating_moment_lies_under_the_gear_and_converges_in_modes() {
 /// modes), 1.3 % (64), also 1/n.
 #[test]
 fn parked_unit_values_converge_to_the_closed_forms() {
-    let c = Config::paper();
+    let c = landing_fsi::plan::paper();
     let fb = &c.floating_beam;
     let lb = &c.landing_beam;
     let (ei, k) = (fb.bending_stiffness, c.water.density * c.gravity);
@@ -819,7 +820,7 @@ fn parked_unit_values_converge_to_the_closed_forms() {
             o.big_q_ddot = vec![0.0; n];
             o.gear.x_contact[0] = xc;
             o.gear.force[0] = -p;
-            let mut s = landing_fsi::design::UnitSection::default();
+            let mut s = landing_fsi::observe::design::UnitSection::default();
             basis.evaluate_units(&o, &mut s);
             if n == 16 {
                 // The model's static state equals static_modal to 1e-9.

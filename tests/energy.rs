@@ -7,12 +7,11 @@
 
 mod common;
 use landing_fsi::config::WettedSurface;
-use landing_fsi::Config;
 
 /// (max |E(t) − E(0)| over the run, peak |gravity work|) for a refinement
 /// level r: N_S = 20 r, N_f = 500 r.
 fn drift(surface: WettedSurface, r: usize) -> (f64, f64) {
-    let mut c = common::parked(Config::paper(), 2.5);
+    let mut c = common::parked(landing_fsi::plan::paper(), 2.5);
     c.water.wetted_surface = surface;
     c.water.log_kernel_length = None;
     c.gear.single_mut().unwrap().damping = 0.0;
@@ -82,7 +81,7 @@ fn draft_surface_energy_drift_stalls_under_refinement() {
 /// damper dissipates and the contact works by tens of percent of it.
 #[test]
 fn balance_closes_with_damper_and_moving_contact() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.wetted_surface = WettedSurface::Closed;
     c.water.log_kernel_length = None;
     c.time.end = 2.0;

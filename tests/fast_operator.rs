@@ -1,5 +1,5 @@
-//! The fast water operator (src/fast.rs) against the dense reference
-//! (src/fluid.rs) on small cases: the same matrices C and added mass, the
+//! The fast water operator (src/water/fast.rs) against the dense reference
+//! (src/water/line.rs) on small cases: the same matrices C and added mass, the
 //! same potentials and structural histories to 1e-10 of their peaks, and
 //! the physical limits (rest, free fall) on the fast path itself.
 //!
@@ -16,7 +16,7 @@ use landing_fsi::config::{InitialState, WaterOperator, WettedSurface};
 use landing_fsi::{Config, Model};
 
 fn small(surface: WettedSurface, nf: usize) -> Config {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = nf;
     c.water.wetted_surface = surface;
     c.time.end = 0.5;
@@ -146,7 +146,7 @@ fn rest_and_free_fall_on_both_operators() {
 }
 
 /// The discrete Green identity (eq. 38) `G Φ̈ + H Φ = G̃ Q̇` holds at every
-/// step of a fast run, checked with the full N × N layers of src/bem.rs
+/// step of a fast run, checked with the full N × N layers of src/water/bem.rs
 /// (no mirror split, no Toeplitz structure): the residual is round-off,
 /// ≤ 1e-10 of the largest term.
 #[test]
@@ -156,7 +156,7 @@ fn fast_states_satisfy_the_discrete_green_identity() {
     let mesh = model.mesh().clone();
     let r0 = model.water.kernel_length;
     let g = model.water.gravity;
-    let (l, d) = landing_fsi::bem::layers(&mesh.elements, r0);
+    let (l, d) = landing_fsi::water::bem::layers(&mesh.elements, r0);
     let gt = model.water.gtilde.clone();
     let n = mesh.len();
     let mut worst: f64 = 0.0;
@@ -197,7 +197,7 @@ fn fast_states_satisfy_the_discrete_green_identity() {
 #[test]
 fn gtilde_by_products_matches_the_reference_quadrature() {
     use landing_fsi::config::{GtildeRule, WettedSurface};
-    use landing_fsi::fluid::{gtilde, gtilde_by_products};
+    use landing_fsi::water::gtilde::{gtilde, gtilde_by_products};
     for surface in [
         WettedSurface::Draft,
         WettedSurface::Closed,
@@ -205,14 +205,14 @@ fn gtilde_by_products_matches_the_reference_quadrature() {
     ] {
         for modes in [20, 40] {
             for rule in [GtildeRule::Exact, GtildeRule::Centre] {
-                let mut c = Config::paper();
+                let mut c = landing_fsi::plan::paper();
                 c.water.free_surface_elements_per_side = 60;
                 c.water.wetted_surface = surface;
                 c.water.gtilde_rule = rule;
                 c.floating_beam.modes = modes;
-                let c = c.validated().expect("valid");
-                let st = landing_fsi::structure::Structure::new(&c);
-                let mesh = landing_fsi::mesh::Mesh::from_config(&c);
+                let c = landing_fsi::plan::resolve(c).expect("valid");
+                let st = landing_fsi::structure::modal::Structure::new(&c);
+                let mesh = landing_fsi::water::mesh::Mesh::from_config(&c);
                 let r0 = c.water.log_kernel_length.unwrap();
                 let a = gtilde(&mesh, &st.floating, rule, r0);
                 let b = gtilde_by_products(&mesh, &st.floating, rule, r0);

@@ -125,7 +125,7 @@ fn one_unit_in_array_form_is_the_object_form_and_halves_add_up() {
 #[test]
 fn parked_rigid_aircraft_splits_by_the_lever_rule_or_by_compliance() {
     let lever = |units: Vec<GearUnit>, ei: f64| -> Vec<f64> {
-        let mut c = common::parked(Config::paper(), 0.0);
+        let mut c = common::parked(landing_fsi::plan::paper(), 0.0);
         c.landing_beam.modes = 2;
         c.landing_beam.length = 4.0;
         c.landing_beam.mass_per_length = 5.0;
@@ -216,7 +216,7 @@ fn parked_rigid_aircraft_splits_by_the_lever_rule_or_by_compliance() {
 /// pulling unit or a free one below the deck; the energy the switching
 /// adds or removes shrinks under Δt refinement.
 fn bounce(dt: f64) -> (Model, Vec<Step>) {
-    let mut c = common::parked(Config::paper(), 0.0);
+    let mut c = common::parked(landing_fsi::plan::paper(), 0.0);
     c.landing_beam.modes = 2;
     c.water.free_surface_elements_per_side = 100;
     c.water.wetted_surface = landing_fsi::config::WettedSurface::Closed;
@@ -352,7 +352,7 @@ fn bounce_energy_balance_closes_under_refinement() {
 /// with θ(t) = θ₀ + θ̇₀ t; the event is at the first step after it.
 #[test]
 fn the_nose_gear_touches_when_the_rigid_body_motion_says() {
-    let mut c = common::parked(Config::paper(), 0.0);
+    let mut c = common::parked(landing_fsi::plan::paper(), 0.0);
     c.landing_beam.modes = 2;
     c.landing_beam.length = 4.0;
     c.water.free_surface_elements_per_side = 50;
@@ -419,7 +419,7 @@ fn the_nose_gear_touches_when_the_rigid_body_motion_says() {
 #[test]
 fn wing_lift_unloads_the_gear_as_the_speed_says() {
     let weight = 20.0 * 1.0 * 9.8;
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = 200;
     c.lift = Some(Lift {
         fraction: 1.0,
@@ -451,7 +451,7 @@ fn wing_lift_unloads_the_gear_as_the_speed_says() {
     // Braking from 2 m/s at 0.4 m/s² (the paper's roll-out), f = 1: the
     // quasi-static gear load (mean over 0.25 s windows, which spans the
     // 7 Hz ringing) follows −W (1 − (V/V_X0)²).
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = 200;
     c.lift = Some(Lift {
         fraction: 1.0,
@@ -488,7 +488,7 @@ fn wing_lift_unloads_the_gear_as_the_speed_says() {
 #[test]
 fn bad_gear_configurations_are_refused() {
     let base = {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         c.gear_contact = GearContact::Unilateral;
         c.gear = GearSpec::Units(vec![
             unit("main", -0.2, 2e4, 1e4, 0.1),
@@ -496,11 +496,13 @@ fn bad_gear_configurations_are_refused() {
         ]);
         c
     };
-    assert!(base.clone().validated().is_ok());
+    assert!(landing_fsi::plan::resolve(base.clone()).is_ok());
     let refused = |f: &dyn Fn(&mut Config), expect: &[&str]| {
         let mut c = base.clone();
         f(&mut c);
-        let e = c.validated().expect_err("refused").to_string();
+        let e = landing_fsi::plan::resolve(c)
+            .expect_err("refused")
+            .to_string();
         for x in expect {
             assert!(e.contains(x), "{e:?} lacks {x:?}");
         }

@@ -23,9 +23,12 @@ fn alpha(mut c: Config, rho: f64) -> Config {
 fn runs() -> &'static Vec<(String, History)> {
     static RUNS: OnceLock<Vec<(String, History)>> = OnceLock::new();
     RUNS.get_or_init(|| {
-        let mut out = vec![("newmark".to_string(), run(&Config::paper()).1)];
+        let mut out = vec![("newmark".to_string(), run(&landing_fsi::plan::paper()).1)];
         for rho in [0.5, 0.8, landing_fsi::config::DEFAULT_RHO_INFINITY] {
-            out.push((format!("ρ∞ = {rho}"), run(&alpha(Config::paper(), rho)).1));
+            out.push((
+                format!("ρ∞ = {rho}"),
+                run(&alpha(landing_fsi::plan::paper(), rho)).1,
+            ));
         }
         out
     })
@@ -108,7 +111,7 @@ fn paper_case_is_smoothed_and_otherwise_unchanged() {
 /// of generalized-α satisfies the equation at its α-points, not at its
 /// ends, so the structure's energy changes by more than the trapezoidal
 /// work of its forces; `numerical_dissipated` is that change (the identity
-/// of src/scheme.rs's test, an algebraic consequence of the updates). With
+/// of src/time/scheme.rs's test, an algebraic consequence of the updates). With
 /// it the residual is what it is under Newmark, the water's discretisation
 /// alone: the two residual histories agree within 0.5 % of the peak
 /// gravity work at every step, while the term itself reaches several times
@@ -149,12 +152,12 @@ fn energy_balance_closes_with_the_schemes_term() {
     assert!(term > 0.01 * wg, "{}: the term matters ({term:e})", half.0);
 }
 
-/// ρ∞ = 1 is Newmark's average-acceleration rule (src/scheme.rs): every
+/// ρ∞ = 1 is Newmark's average-acceleration rule (src/time/scheme.rs): every
 /// history sample and energy term of §7.2 is equal bit for bit.
 #[test]
 fn rho_infinity_one_is_newmark_bit_for_bit() {
     let nm = &runs()[0].1;
-    let (_, one) = run(&alpha(Config::paper(), 1.0));
+    let (_, one) = run(&alpha(landing_fsi::plan::paper(), 1.0));
     assert_eq!(one.rows.len(), nm.rows.len());
     for (a, b) in one.rows.iter().zip(&nm.rows) {
         assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
@@ -175,7 +178,10 @@ fn rho_infinity_one_is_newmark_bit_for_bit() {
 /// docs/validation.md §17.)
 #[test]
 fn sixty_seconds_show_no_growth() {
-    let mut c = alpha(Config::paper(), landing_fsi::config::DEFAULT_RHO_INFINITY);
+    let mut c = alpha(
+        landing_fsi::plan::paper(),
+        landing_fsi::config::DEFAULT_RHO_INFINITY,
+    );
     c.water.log_kernel_length = None;
     c.water.wetted_surface = landing_fsi::config::WettedSurface::Closed;
     c.time.end = 60.0;
@@ -205,7 +211,9 @@ fn sixty_seconds_show_no_growth() {
 #[test]
 fn unilateral_units_stay_consistent() {
     let text = std::fs::read_to_string("examples/airport-widebody.json").unwrap();
-    let mut c = Config::from_json(&text).unwrap();
+    let mut c = Config::from_json(&text)
+        .and_then(landing_fsi::plan::resolve)
+        .unwrap();
     c.time.end = 3.0;
     let c = alpha(c, landing_fsi::config::DEFAULT_RHO_INFINITY);
     let mut touchdowns = 0;
@@ -337,7 +345,7 @@ fn the_archive_names_the_scheme() {
     let m = r.metadata();
     assert!(m["scheme"].starts_with("generalized-alpha"), "{m:?}");
     assert_eq!(m["rho_infinity"], "0.5");
-    let (am, af) = landing_fsi::scheme::Scheme::chung_hulbert(0.5);
+    let (am, af) = landing_fsi::time::scheme::Scheme::chung_hulbert(0.5);
     assert_eq!(m["alpha_m"], am.to_string());
     assert_eq!(m["alpha_f"], af.to_string());
     assert!(!m.contains_key("newmark_alpha"));

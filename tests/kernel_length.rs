@@ -6,15 +6,15 @@
 mod common;
 use common::*;
 use landing_fsi::config::WettedSurface;
-use landing_fsi::fluid::free_surface_growth_rate;
-use landing_fsi::mesh::Mesh;
+use landing_fsi::water::mesh::Mesh;
+use landing_fsi::water::stability::free_surface_growth_rate;
 use landing_fsi::Config;
 
 /// The paper's case with every quantity re-expressed in a unit of length
 /// `lambda` metres⁻¹ (λ = 100: centimetres), mass and time unchanged:
 /// lengths ×λ, g ×λ, ρ ×λ⁻³, m ×λ⁻², EI ×λ², K and C ×λ⁻¹.
 fn rescaled(lambda: f64, kernel: Option<f64>) -> Config {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.log_kernel_length = kernel;
     let l = lambda;
     c.gravity *= l;
@@ -121,7 +121,7 @@ fn default_kernel_length_leaves_no_growing_mode() {
 #[test]
 fn parked_load_has_no_heave_drift_over_60_s() {
     let drift = |kernel: Option<f64>| {
-        let mut c = parked(Config::paper(), 2.5);
+        let mut c = parked(landing_fsi::plan::paper(), 2.5);
         c.water.log_kernel_length = kernel;
         c.time.end = 60.0;
         c.time.step = 0.01;

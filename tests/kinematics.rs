@@ -1,7 +1,6 @@
 //! The prescribed roll-out (eq. 9, docs/model.md §2, D10).
 
 mod common;
-use landing_fsi::Config;
 
 /// §7.2: X_C = −2.5 + 2t − 0.2t² passes the middle at t = (2 − √2)/0.4 =
 /// 1.46447 s, between steps 292 (t = 1.460 s) and 293 (1.465 s) at Δt =
@@ -9,8 +8,8 @@ use landing_fsi::Config;
 /// up to round-off: tolerances are 1e-12.
 #[test]
 fn paper_rollout_passes_the_middle_and_parks() {
-    let c = Config::paper();
-    let r = c.rollout();
+    let c = landing_fsi::plan::paper();
+    let r = landing_fsi::structure::motion::Rollout::of(&c);
     let dt = c.time.step;
     let cross = (2.0 - 2f64.sqrt()) / 0.4;
     assert!((r.position(cross)).abs() < 1e-12);
@@ -32,13 +31,13 @@ fn paper_rollout_passes_the_middle_and_parks() {
 /// run longer than the stop time keeps the aircraft parked at 2.5 m.
 #[test]
 fn simulated_contact_follows_and_stays_parked() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.time.end = 6.0;
     c.water.free_surface_elements_per_side = 200;
     let (_, h) = common::run(&c);
     let t = h.series("t");
     let x = h.series("x_contact");
-    let r = c.rollout();
+    let r = landing_fsi::structure::motion::Rollout::of(&c);
     for (ti, xi) in t.iter().zip(&x) {
         assert!((xi - r.position(*ti)).abs() < 1e-12);
     }

@@ -1,16 +1,15 @@
 //! The dry free–free beam modes (docs/model.md §3) and the grounded landing beam
 //! (docs/model.md §4, "Known check") against answers established here
-//! independently of `src/modes.rs`.
+//! independently of `src/structure/beam_modes.rs`.
 //!
 //! Reference integrals use a composite Gauss–Legendre rule (20 points on
 //! each of up to 128 equal panels). Its own accuracy on the oscillatory and
 //! exponential functions the modes are made of is checked first, so a
 //! failure elsewhere points at the library, not at the reference.
 
-use landing_fsi::green::Rule;
-use landing_fsi::modes::{free_free_root, BeamModes, ROOT_TOLERANCE};
-use landing_fsi::structure::Structure;
-use landing_fsi::Config;
+use landing_fsi::structure::beam_modes::{free_free_root, BeamModes, ROOT_TOLERANCE};
+use landing_fsi::structure::modal::Structure;
+use landing_fsi::water::green::Rule;
 use std::f64::consts::PI;
 
 /// Free–free β_n L (n = 1..4), the roots of cos βL cosh βL = 1 (standard
@@ -399,7 +398,7 @@ fn first_nonzero(freqs: &[f64]) -> f64 {
 
 #[test]
 fn grounded_landing_beam_frequency_is_the_papers_4_31_hz() {
-    let config = Config::paper();
+    let config = landing_fsi::plan::paper();
     let lb = &config.landing_beam;
     assert_eq!(
         (

@@ -1,6 +1,6 @@
 //! The moving-load case of issue #13 against the steady solution of a load
 //! moving uniformly over an infinite floating beam on deep water
-//! (src/steady.rs, whose own checks — the Winkler limit at U = 0, symmetry
+//! (src/water/steady.rs, whose own checks — the Winkler limit at U = 0, symmetry
 //! — are its unit tests), and a short free surface with the absorbing zone
 //! against a long one without it.
 //!
@@ -16,7 +16,7 @@
 mod common;
 
 use landing_fsi::config::{AbsorbingZone, GearContact, WettedSurface};
-use landing_fsi::steady::FloatingBeam;
+use landing_fsi::water::steady::FloatingBeam;
 use landing_fsi::{Config, Model};
 
 /// The issue's case: a 100 m floating beam (1 m thick, draft 0.5 m,
@@ -25,8 +25,9 @@ use landing_fsi::{Config, Model};
 /// damped gear crossing at `speed` m/s from X = −`speed`·`end`, N_f
 /// elements of 0.5 m per side, Δt = 10 ms.
 fn case(modes: usize, ns: usize, nf: usize, zone: Option<f64>, speed: f64, end: f64) -> Config {
-    let mut c: Config =
-        Config::from_json(include_str!("../examples/moving-load-100m.json")).expect("example");
+    let mut c: Config = Config::from_json(include_str!("../examples/moving-load-100m.json"))
+        .and_then(landing_fsi::plan::resolve)
+        .expect("example");
     c.floating_beam.modes = modes;
     c.water.interface_elements = ns;
     c.water.wetted_surface = WettedSurface::Waterline;

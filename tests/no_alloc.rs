@@ -5,7 +5,7 @@
 //! operator runs.
 
 use landing_fsi::config::WaterOperator;
-use landing_fsi::design::{Design, Envelope};
+use landing_fsi::observe::design::{Design, Envelope};
 use landing_fsi::observe::{headline, Frame, Observer};
 use landing_fsi::{Config, Model, Simulation};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -94,7 +94,7 @@ fn stepping_does_not_allocate() {
         (WaterOperator::Dense, true),
         (WaterOperator::Fast, true),
     ] {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         c.water.free_surface_elements_per_side = 200;
         c.water.operator = Some(op);
         c.water.absorbing_zone = zone.then_some(landing_fsi::config::AbsorbingZone {
@@ -115,7 +115,7 @@ fn stepping_does_not_allocate() {
     // C_d Φ̇_S of the old state, the equation residual) use buffers made
     // before the loop.
     for op in [WaterOperator::Dense, WaterOperator::Fast] {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         c.water.free_surface_elements_per_side = 200;
         c.water.operator = Some(op);
         c.time.scheme = landing_fsi::config::SchemeName::GeneralizedAlpha;
@@ -128,7 +128,7 @@ fn stepping_does_not_allocate() {
             "allocations in 200 steps, generalized-α, {op:?}"
         );
     }
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = 200;
 
     // Three unilateral units bouncing, and wing lift: the contact-set

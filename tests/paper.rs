@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 
 fn paper() -> &'static History {
     static RUN: OnceLock<History> = OnceLock::new();
-    RUN.get_or_init(|| run(&Config::paper()).1)
+    RUN.get_or_init(|| run(&landing_fsi::plan::paper()).1)
 }
 
 fn series(name: &str) -> (Vec<f64>, Vec<f64>) {
@@ -139,7 +139,7 @@ fn stiffer_floating_beam_raises_the_pressure_frequency() {
     let f = dominant_frequency(&t, &p, 3.0, 5.0, 1.0, 5.0);
     let mut freqs = Vec::new();
     for factor in [0.5, 2.0] {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         c.floating_beam.bending_stiffness *= factor;
         let (_, h) = run(&c);
         freqs.push(dominant_frequency(
@@ -186,11 +186,11 @@ fn stiffer_floating_beam_raises_the_pressure_frequency() {
 fn step_to_step_oscillation_comes_from_landing_modes_above_nyquist() {
     let (t, fd) = series("fd_over_f0");
     let full = alternating_rms(&t, &fd);
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.landing_beam.modes = 6;
     let (_, h6) = run(&c);
     let below = alternating_rms(&h6.series("t"), &h6.series("fd_over_f0"));
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.gear.single_mut().unwrap().damping = 0.0;
     let (_, h0) = run(&c);
     let undamped = alternating_rms(&h0.series("t"), &h0.series("fd_over_f0"));
@@ -229,7 +229,7 @@ fn force_frequency_is_the_clamped_landing_beam_mode() {
     println!("F_d {f} Hz, clamped-centre landing beam {cantilever} Hz");
     assert!((f / cantilever - 1.0).abs() < 0.02, "{f} vs {cantilever}");
     let measure = |edit: &dyn Fn(&mut Config)| {
-        let mut c = Config::paper();
+        let mut c = landing_fsi::plan::paper();
         edit(&mut c);
         let (_, h) = run(&c);
         dominant_frequency(&h.series("t"), &h.series("fd_over_f0"), 0.5, 5.0, 4.0, 20.0)
@@ -253,7 +253,7 @@ fn force_frequency_is_the_clamped_landing_beam_mode() {
 fn paper_initial_state_adds_a_pressure_zigzag() {
     let (_, w) = series("floating_w_mid_over_d");
     let (_, p) = series("p_mid_over_p0");
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.time.initial_state = landing_fsi::config::InitialState::Paper;
     let (_, h) = run(&c);
     let (wp, pp) = (h.series("floating_w_mid_over_d"), h.series("p_mid_over_p0"));

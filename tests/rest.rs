@@ -2,7 +2,6 @@
 //! unsupported aircraft falls freely.
 
 mod common;
-use landing_fsi::Config;
 
 /// An absent gear (K = C = 0): the floating beam and the water receive no
 /// load, so they stay exactly at rest (every modal coordinate, potential
@@ -12,7 +11,7 @@ use landing_fsi::Config;
 /// (1e-12 relative).
 #[test]
 fn absent_gear_leaves_deck_and_water_at_rest_and_aircraft_falls_freely() {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.gear.single_mut().unwrap().stiffness = 0.0;
     c.gear.single_mut().unwrap().damping = 0.0;
     c.time.end = 1.0;
@@ -57,7 +56,7 @@ fn absent_gear_leaves_deck_and_water_at_rest_and_aircraft_falls_freely() {
 /// gravity and buoyancy cancel in the modal load to the bit.
 #[test]
 fn floating_equilibrium_is_exactly_kept() {
-    let mut c = common::parked(Config::paper(), 0.0);
+    let mut c = common::parked(landing_fsi::plan::paper(), 0.0);
     c.gear.single_mut().unwrap().stiffness = 0.0;
     c.gear.single_mut().unwrap().damping = 0.0;
     c.time.end = 0.5;

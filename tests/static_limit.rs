@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use landing_fsi::modes::BeamModes;
+use landing_fsi::structure::beam_modes::BeamModes;
 use landing_fsi::Config;
 
 /// Static floating-beam deflection under a downward point load `p` (N/m
@@ -31,7 +31,7 @@ fn modal_static(c: &Config, n: usize, p: f64, xc: f64, x: f64) -> f64 {
 /// 1/n³ as a point load's modal series should); at 64 modes below 0.1 %.
 #[test]
 fn modal_static_approaches_hetenyi() {
-    let c = Config::paper();
+    let c = landing_fsi::plan::paper();
     let fb = &c.floating_beam;
     let p = c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity;
     let k = c.water.density * c.gravity;
@@ -77,7 +77,7 @@ fn modal_static_approaches_hetenyi() {
 /// periods are below 1 s); 1 % bounds what remains.
 #[test]
 fn parked_aircraft_settles_on_the_static_solution() {
-    let mut c = parked(Config::paper(), 2.5);
+    let mut c = parked(landing_fsi::plan::paper(), 2.5);
     c.water.wetted_surface = landing_fsi::config::WettedSurface::Closed;
     c.water.log_kernel_length = None; // the default (D11)
     c.time.end = 30.0;

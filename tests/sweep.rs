@@ -1,8 +1,8 @@
-//! Parameter sweeps (`landing_fsi::sweep`) and the frequency measurement
-//! they report (`landing_fsi::analysis`).
+//! Parameter sweeps (`landing_fsi::tools::sweep`) and the frequency measurement
+//! they report (`landing_fsi::numerics::spectrum`).
 
-use landing_fsi::analysis::{dominant_frequency, spectral_peak, PEAK_TO_FLOOR};
-use landing_fsi::sweep::{self, Status};
+use landing_fsi::numerics::spectrum::{dominant_frequency, spectral_peak, PEAK_TO_FLOOR};
+use landing_fsi::tools::sweep::{self, Status};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::path::PathBuf;

@@ -1,55 +1,15 @@
 //! Reading an archive: what it is, what it holds, and a clear refusal of
 //! anything that is not a whole landing-fsi archive.
 
+use super::error::{ArchiveError, ArchivedMessage};
+use super::format::CONFIG_ATTACHMENT;
+use super::format::METADATA_NAME;
 use super::mcap_read::{self as mr, McapDamage, Records, SummaryProblem};
-use super::{ArchiveStream, CONFIG_ATTACHMENT, METADATA_NAME};
+use super::stream::ArchiveStream;
 use mcap::records::op;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::fmt;
 use std::path::{Path, PathBuf};
-
-/// Why a file cannot be used as an archive. Every variant names the file.
-#[derive(Debug)]
-pub enum ArchiveError {
-    /// The file cannot be opened or read.
-    Unreadable(PathBuf, std::io::Error),
-    /// It does not start with the MCAP magic.
-    NotMcap(PathBuf),
-    /// It is an MCAP file without its summary and footer: a run killed
-    /// before it could finish the file. `messages` can still be streamed.
-    Truncated {
-        /// The file.
-        path: PathBuf,
-        /// Messages readable in the complete chunks before the cut.
-        messages: usize,
-    },
-    /// An MCAP file, but not written by landing-fsi.
-    Foreign(PathBuf, String),
-    /// A landing-fsi archive of another format version.
-    Incompatible(PathBuf, String),
-    /// A damaged MCAP file.
-    Corrupt(PathBuf, String),
-}
-
-impl fmt::Display for ArchiveError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ArchiveError::Unreadable(p, e) => write!(f, "{}: cannot read: {e}", p.display()),
-            ArchiveError::NotMcap(p) => write!(f, "{}: not an MCAP file (no MCAP magic at its start)", p.display()),
-            ArchiveError::Truncated { path, messages } => write!(
-                f,
-                "{}: truncated MCAP file (no summary or footer: the writer did not finish); {messages} messages in its complete chunks are readable",
-                path.display()
-            ),
-            ArchiveError::Foreign(p, why) => write!(f, "{}: not a landing-fsi archive ({why})", p.display()),
-            ArchiveError::Incompatible(p, why) => write!(f, "{}: incompatible landing-fsi archive ({why})", p.display()),
-            ArchiveError::Corrupt(p, why) => write!(f, "{}: damaged MCAP file ({why})", p.display()),
-        }
-    }
-}
-
-impl std::error::Error for ArchiveError {}
 
 /// Message count and time range of one topic.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -91,17 +51,6 @@ pub struct ArchiveInfo {
 /// What [`ArchiveReader::info`] checks, in words.
 pub const INFO_CHECKED: &str =
     "summary section only (its CRC, the metadata, config.json and the chunks holding /summary); `landing-fsi verify` checks every chunk and message";
-
-/// One message of an archive.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ArchivedMessage {
-    /// MCAP topic, e.g. `/gear`.
-    pub topic: String,
-    /// Log time (ns): step × Δt.
-    pub log_time: u64,
-    /// The JSON message.
-    pub data: Vec<u8>,
-}
 
 /// The summary section of an archive: schemas, channels, statistics and
 /// the chunk, attachment and metadata indexes, as the file states them
@@ -157,14 +106,15 @@ impl ArchiveReader {
             .and_then(|r| expect_op(&r, op::METADATA).and_then(|()| mr::metadata(&r)))
             .map_err(|d| ArchiveError::Corrupt(p.clone(), d.to_string()))?
             .metadata;
-        super::check_format_version(metadata.get("format_version").map(String::as_str)).map_err(
-            |e| match e {
-                super::VersionProblem::Missing => {
+        super::format::check_format_version(metadata.get("format_version").map(String::as_str))
+            .map_err(|e| match e {
+                super::format::VersionProblem::Missing => {
                     ArchiveError::Foreign(p.clone(), "no format_version in its metadata".into())
                 }
-                super::VersionProblem::Unknown(why) => ArchiveError::Incompatible(p.clone(), why),
-            },
-        )?;
+                super::format::VersionProblem::Unknown(why) => {
+                    ArchiveError::Incompatible(p.clone(), why)
+                }
+            })?;
         Ok(ArchiveReader {
             path: p,
             map,
@@ -240,7 +190,7 @@ impl ArchiveReader {
     pub fn info(&self) -> Result<ArchiveInfo, ArchiveError> {
         let config = self.config_json()?;
         let matches = self.metadata.get("config_sha256").map(String::as_str)
-            == Some(&super::sha256_hex(&config));
+            == Some(&super::metadata::sha256_hex(&config));
         let config: serde_json::Value = serde_json::from_slice(&config)
             .map_err(|e| ArchiveError::Corrupt(self.path.clone(), format!("config.json: {e}")))?;
         let stats = self.summary.stats.clone().unwrap_or_default();

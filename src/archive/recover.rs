@@ -4,8 +4,12 @@
 //! [`recover`] reads both in one linear pass, so `info` can say how far
 //! the run got and `reproduce` can run its configuration again.
 
+use super::error::ArchiveError;
+use super::format::CONFIG_ATTACHMENT;
+use super::format::METADATA_NAME;
 use super::mcap_read::{self, Records, MAGIC};
-use super::{ArchiveError, ArchiveStream, TopicInfo, CONFIG_ATTACHMENT, METADATA_NAME};
+use super::read::TopicInfo;
+use super::stream::ArchiveStream;
 use mcap::records::op;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -15,8 +15,9 @@
 //! [`ArchiveReader::open`](super::ArchiveReader::open) first for that, which
 //! reads only the summary section.
 
+use super::error::ArchiveError;
+use super::error::ArchivedMessage;
 use super::mcap_read::{self as mr, McapDamage, RawRecord, Records, MAGIC, RECORD_HEAD};
-use super::{ArchiveError, ArchivedMessage};
 use mcap::records::op;
 use std::collections::BTreeMap;
 use std::fs::File;

@@ -61,16 +61,16 @@ pub fn extreme_in(t: &[f64], x: &[f64], a: f64, b: f64, largest: bool) -> (usize
 }
 
 /// Frequency (Hz) of the strongest spectral peak of `x` over t ∈ [a, b]
-/// within [lo, hi] Hz ([`landing_fsi::analysis::spectral_peak`]:
+/// within [lo, hi] Hz ([`landing_fsi::numerics::spectrum::spectral_peak`]:
 /// Hann window, 0.001 Hz scan, parabolic refinement); panics with the
 /// reason when there is no clear peak.
 pub fn dominant_frequency(t: &[f64], x: &[f64], a: f64, b: f64, lo: f64, hi: f64) -> f64 {
-    let s = landing_fsi::analysis::spectral_peak(t, x, (a, b), (lo, hi));
+    let s = landing_fsi::numerics::spectrum::spectral_peak(t, x, (a, b), (lo, hi));
     s.frequency
         .unwrap_or_else(|| panic!("no frequency: {}", s.reason.unwrap_or_default()))
 }
 
-/// Hann-windowed power spectrum ([`landing_fsi::analysis::spectrum`]).
+/// Hann-windowed power spectrum ([`landing_fsi::numerics::spectrum::spectrum`]).
 pub fn spectrum(
     t: &[f64],
     x: &[f64],
@@ -80,7 +80,7 @@ pub fn spectrum(
     hi: f64,
     df: f64,
 ) -> (Vec<f64>, Vec<f64>) {
-    landing_fsi::analysis::spectrum(t, x, (a, b), (lo, hi), df)
+    landing_fsi::numerics::spectrum::spectrum(t, x, (a, b), (lo, hi), df)
 }
 
 /// Mean of `x` over t ∈ [a, b].
@@ -157,7 +157,7 @@ pub fn temp_path(suite: &str, name: &str) -> std::path::PathBuf {
 
 /// The paper's case on a short free surface: 240 elements, 50 steps of 5 ms.
 pub fn small() -> Config {
-    let mut c = Config::paper();
+    let mut c = landing_fsi::plan::paper();
     c.water.free_surface_elements_per_side = 100;
     c.time.end = 0.25;
     c

@@ -368,7 +368,7 @@ def test_legend_frequencies_match_the_sweep_index(binary, tmp_path):
 
 def test_a_peak_outside_the_band_is_no_frequency():
     # 0.31 Hz over 3-5 s searched in 1-5 Hz: the in-band maximum is the lower
-    # edge; reported as no frequency and why, never as 1.0 Hz (as src/analysis.rs)
+    # edge; reported as no frequency and why, never as 1.0 Hz (as src/numerics/spectrum.rs)
     t = np.arange(0, 1001) * 0.005
     x = np.sin(2 * np.pi * 0.31 * t)
     got = figures.spectral_peak(t, x, window=(3.0, 5.0), band=(1.0, 5.0))

@@ -1,0 +1,9 @@
+//! The command line's modules: one per command group, over the library.
+
+pub(crate) mod args;
+pub(crate) mod check;
+pub(crate) mod compare;
+pub(crate) mod info;
+pub(crate) mod input;
+pub(crate) mod run;
+pub(crate) mod sweep;

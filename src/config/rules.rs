@@ -1,0 +1,376 @@
+//! The configuration's rules: every field's range, the combinations that
+//! make no sense, and floating equilibrium, each broken rule named with its
+//! field, its value and the rule. Rules that need the physics (where the
+//! aircraft rolls) are [`crate::plan`]'s.
+
+use crate::config::*;
+use std::fmt;
+
+impl Config {
+    /// Every broken rule (empty when the configuration is sound).
+    pub fn problems(&self) -> Vec<ConfigError> {
+        let mut p = Problems::default();
+        let c = self;
+        p.positive("gravity", c.gravity);
+        let lb = &c.landing_beam;
+        p.positive("landing_beam.length", lb.length);
+        p.positive("landing_beam.bending_stiffness", lb.bending_stiffness);
+        p.positive("landing_beam.mass_per_length", lb.mass_per_length);
+        p.modes("landing_beam.modes", lb.modes, 2);
+        let fb = &c.floating_beam;
+        p.positive("floating_beam.length", fb.length);
+        p.positive("floating_beam.thickness", fb.thickness);
+        p.positive("floating_beam.draft", fb.draft);
+        p.positive("floating_beam.bending_stiffness", fb.bending_stiffness);
+        p.positive("floating_beam.mass_per_length", fb.mass_per_length);
+        p.modes("floating_beam.modes", fb.modes, 3);
+        if fb.draft.is_finite() && fb.thickness.is_finite() && fb.draft > fb.thickness {
+            p.push(
+                "floating_beam.draft",
+                fb.draft,
+                format!(
+                    "must not exceed floating_beam.thickness = {} (the beam would sink)",
+                    fb.thickness
+                ),
+            );
+        }
+        let units = c.gear.units();
+        if units.is_empty() {
+            p.push("gear", "[]", "must hold at least one gear unit".into());
+        }
+        for (i, u) in units.iter().enumerate() {
+            p.non_negative(&c.gear.path(i, "stiffness"), u.stiffness);
+            p.non_negative(&c.gear.path(i, "damping"), u.damping);
+            p.positive(&c.gear.path(i, "free_length"), u.free_length);
+            p.finite(&c.gear.path(i, "position"), u.position);
+            if u.name.trim().is_empty() {
+                p.push(&c.gear.path(i, "name"), "\"\"", "must not be empty".into());
+            }
+            if let Some(j) = units[..i].iter().position(|v| v.name == u.name) {
+                p.push(
+                    &c.gear.path(i, "name"),
+                    &u.name,
+                    format!("must be unique (gear[{j}] has the same name)"),
+                );
+            }
+            let half_l = 0.5 * lb.length;
+            if u.position.is_finite() && lb.length.is_finite() && u.position.abs() > half_l {
+                p.push(
+                    &c.gear.path(i, "position"),
+                    u.position,
+                    format!(
+                        "must lie on the landing beam, within [{}, {}] m of its centre",
+                        -half_l, half_l
+                    ),
+                );
+            }
+        }
+        let t = &c.touchdown;
+        for (name, v) in [
+            ("x", t.x),
+            ("z", t.z),
+            ("vx", t.vx),
+            ("vz", t.vz),
+            ("ax", t.ax),
+            ("pitch", t.pitch),
+            ("pitch_rate", t.pitch_rate),
+        ] {
+            p.finite(&format!("touchdown.{name}"), v);
+        }
+        if t.pitch.is_finite() && t.pitch.abs() > 0.35 {
+            p.push(
+                "touchdown.pitch",
+                t.pitch,
+                "must be at most 0.35 rad (20°) in magnitude: the beams' vertical motions are linear in the attitude".into(),
+            );
+        }
+        if t.settled {
+            for (name, v) in [
+                ("vz", t.vz),
+                ("pitch", t.pitch),
+                ("pitch_rate", t.pitch_rate),
+            ] {
+                if v != 0.0 {
+                    p.push(
+                        &format!("touchdown.{name}"),
+                        v,
+                        "must be 0 with touchdown.settled = true (the aircraft starts at rest on its gear)".into(),
+                    );
+                }
+            }
+            if c.gear_contact == GearContact::Unilateral {
+                p.push(
+                    "touchdown.settled",
+                    true,
+                    "needs gear_contact = \"attached\": the settled state has every unit acting, which a unilateral unit may not be".into(),
+                );
+            }
+        }
+        if t.pitch != 0.0 && c.gear_contact == GearContact::Attached {
+            p.push(
+                "touchdown.pitch",
+                t.pitch,
+                "must be 0 with gear_contact = \"attached\" (attached units at different heights would pull the deck from t = 0); use \"unilateral\"".into(),
+            );
+        }
+        if let Some(l) = &c.lift {
+            if !(l.fraction.is_finite() && (0.0..=1.0).contains(&l.fraction)) {
+                p.push(
+                    "lift.fraction",
+                    l.fraction,
+                    "must lie in [0, 1] (the share of the weight the wings carry at touchdown)"
+                        .into(),
+                );
+            }
+            if l.law == LiftLaw::SpeedSquared && t.vx == 0.0 {
+                p.push(
+                    "lift.law",
+                    "speed-squared",
+                    "needs touchdown.vx ≠ 0 (the lift scales with (V_X/V_X0)²)".into(),
+                );
+            }
+        }
+        let w = &c.water;
+        p.positive("water.density", w.density);
+        if w.interface_elements < 4 || w.interface_elements < fb.modes {
+            p.push(
+                "water.interface_elements",
+                w.interface_elements,
+                format!(
+                    "must be at least 4 and at least floating_beam.modes = {} (each mode needs elements to be seen by the water)",
+                    fb.modes
+                ),
+            );
+        }
+        if w.free_surface_elements_per_side < 10 {
+            p.push(
+                "water.free_surface_elements_per_side",
+                w.free_surface_elements_per_side,
+                "must be at least 10".to_string(),
+            );
+        }
+        if let Some(l) = w.free_surface_element_length {
+            p.positive("water.free_surface_element_length", l);
+        }
+        if let Some(r0) = w.log_kernel_length {
+            p.positive("water.log_kernel_length", r0);
+        }
+        if let Some(z) = &w.absorbing_zone {
+            p.positive("water.absorbing_zone.length", z.length);
+            if let Some(s) = z.strength {
+                p.positive("water.absorbing_zone.strength", s);
+            }
+            let free_len = w
+                .free_surface_element_length
+                .unwrap_or(fb.length / w.interface_elements.max(1) as f64);
+            let extent = w.free_surface_elements_per_side as f64 * free_len;
+            if z.length.is_finite() && z.length > 0.0 && free_len.is_finite() && free_len > 0.0 {
+                if z.length > extent {
+                    p.push(
+                        "water.absorbing_zone.length",
+                        z.length,
+                        format!(
+                            "must not exceed the free surface beyond each beam end, N_f × element length = {} m",
+                            extent
+                        ),
+                    );
+                } else if z.length > extent - free_len {
+                    p.push(
+                        "water.absorbing_zone.length",
+                        z.length,
+                        format!(
+                            "leaves no undamped free surface between the beam end and the zone (the free surface reaches {extent} m beyond each end; keep at least one element of {free_len} m)"
+                        ),
+                    );
+                } else if z.length < 2.0 * free_len {
+                    p.push(
+                        "water.absorbing_zone.length",
+                        z.length,
+                        format!(
+                            "must span at least 2 free-surface elements (2 × {free_len} m): a shorter zone has no damped element to ramp over"
+                        ),
+                    );
+                }
+            }
+        }
+        let tm = &c.time;
+        p.positive("time.step", tm.step);
+        p.positive("time.end", tm.end);
+        if tm.step.is_finite() && tm.end.is_finite() && tm.step > 0.0 && tm.end > 0.0 {
+            if tm.end < tm.step {
+                p.push(
+                    "time.end",
+                    tm.end,
+                    format!("must be at least one time.step = {}", tm.step),
+                );
+            } else if tm.end / tm.step > 1e8 {
+                p.push("time.end", tm.end, "must be at most 1e8 steps".to_string());
+            }
+        }
+        if tm.step.is_finite() && tm.step > 0.0 {
+            // The archive stamps step k at k·Δt in integer nanoseconds.
+            let ns = tm.step * 1e9;
+            if (ns - ns.round()).abs() > 1e-3 || ns.round() < 1.0 {
+                p.push(
+                    "time.step",
+                    tm.step,
+                    "must be a whole number of nanoseconds (archive time stamps are k·Δt in ns)"
+                        .into(),
+                );
+            }
+        }
+        match tm.scheme {
+            SchemeName::Newmark => {
+                if let Some(r) = tm.rho_infinity {
+                    p.push(
+                        "time.rho_infinity",
+                        r,
+                        "is a parameter of time.scheme = \"generalized-alpha\"; time.scheme is \"newmark\" (whose parameters are newmark_alpha, newmark_delta)".into(),
+                    );
+                }
+                let al = tm.newmark_alpha.unwrap_or(0.25);
+                let de = tm.newmark_delta.unwrap_or(0.5);
+                p.finite("time.newmark_alpha", al);
+                p.finite("time.newmark_delta", de);
+                if al.is_finite() && de.is_finite() {
+                    if de < 0.5 {
+                        p.push(
+                            "time.newmark_delta",
+                            de,
+                            "must be at least 1/2 (Newmark is unconditionally stable only for δ ≥ 1/2)"
+                                .into(),
+                        );
+                    } else if al < 0.25 * (de + 0.5) * (de + 0.5) * (1.0 - 1e-12) {
+                        p.push(
+                            "time.newmark_alpha",
+                            al,
+                            format!(
+                                "must be at least (δ + 1/2)²/4 = {} for δ = {de} (unconditional stability)",
+                                0.25 * (de + 0.5) * (de + 0.5)
+                            ),
+                        );
+                    }
+                }
+            }
+            SchemeName::GeneralizedAlpha => {
+                for (name, v) in [
+                    ("newmark_alpha", tm.newmark_alpha),
+                    ("newmark_delta", tm.newmark_delta),
+                ] {
+                    if let Some(v) = v {
+                        p.push(
+                            &format!("time.{name}"),
+                            v,
+                            "is a parameter of time.scheme = \"newmark\"; time.scheme is \"generalized-alpha\" (whose parameter rho_infinity sets α_m, α_f, β and γ)".into(),
+                        );
+                    }
+                }
+                if let Some(r) = tm.rho_infinity {
+                    if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
+                        p.push(
+                            "time.rho_infinity",
+                            r,
+                            "must lie in [0, 1] (the spectral radius at ωΔt → ∞: 1 damps nothing, 0 annihilates the unresolved modes in one step)".into(),
+                        );
+                    }
+                }
+            }
+        }
+        // Physical consistency: only once the pieces are individually sound.
+        if p.0.is_empty() {
+            let md = w.density * fb.draft;
+            if ((fb.mass_per_length - md) / md).abs() > BUOYANCY_TOLERANCE {
+                p.push(
+                    "floating_beam.mass_per_length",
+                    fb.mass_per_length,
+                    format!(
+                        "must equal water.density × floating_beam.draft = {md} (floating equilibrium, relative tolerance {BUOYANCY_TOLERANCE:e})"
+                    ),
+                );
+            }
+            let gap = t.z - 0.5 * fb.thickness;
+            if gap <= 0.0 {
+                p.push(
+                    "touchdown.z",
+                    t.z,
+                    format!(
+                        "must be above the deck, floating_beam.thickness/2 = {} (the gear spans z − h/2)",
+                        0.5 * fb.thickness
+                    ),
+                );
+            } else {
+                for (i, u) in units.iter().enumerate() {
+                    let height = gap + t.pitch * u.position;
+                    if height <= 0.0 {
+                        p.push(
+                            &c.gear.path(i, "position"),
+                            u.position,
+                            format!(
+                                "starts below the deck: touchdown.z − h/2 + touchdown.pitch × position = {height} m must be > 0"
+                            ),
+                        );
+                    }
+                }
+            }
+            let half = 0.5 * fb.length;
+            if let Some(pts) = &c.output.floating_points {
+                for (i, &x) in pts.iter().enumerate() {
+                    if !x.is_finite() || x.abs() > half {
+                        p.push(
+                            &format!("output.floating_points[{i}]"),
+                            x,
+                            format!(
+                                "must lie on the floating beam, within [{}, {}] m",
+                                -half, half
+                            ),
+                        );
+                    }
+                }
+            }
+            if let Some(n) = c.output.landing_points {
+                if n < 2 {
+                    p.push("output.landing_points", n, "must be at least 2".into());
+                }
+            }
+        }
+        p.0
+    }
+}
+
+#[derive(Default)]
+pub(crate) struct Problems(pub(crate) Vec<ConfigError>);
+
+impl Problems {
+    pub(crate) fn push(&mut self, path: &str, value: impl fmt::Display, rule: String) {
+        self.0.push(ConfigError {
+            path: path.to_string(),
+            value: value.to_string(),
+            rule,
+        });
+    }
+    fn finite(&mut self, path: &str, v: f64) {
+        if !v.is_finite() {
+            self.push(path, v, "must be a finite number".into());
+        }
+    }
+    fn positive(&mut self, path: &str, v: f64) {
+        if !(v.is_finite() && v > 0.0) {
+            self.push(path, v, "must be a finite number > 0".into());
+        }
+    }
+    fn non_negative(&mut self, path: &str, v: f64) {
+        if !(v.is_finite() && v >= 0.0) {
+            self.push(path, v, "must be a finite number ≥ 0".into());
+        }
+    }
+    fn modes(&mut self, path: &str, n: usize, least: usize) {
+        if !(least..=200).contains(&n) {
+            let why = if least == 2 {
+                "heave and pitch: 2 is a rigid aircraft"
+            } else {
+                "heave, pitch and at least one elastic mode"
+            };
+            self.push(path, n, format!("must be between {least} and 200 ({why})"));
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! The ground floor: numerical building blocks with no physics in them.
+//! Dense factorisations and products ([`linalg`]), Toeplitz matrices and
+//! their inverses by FFT ([`toeplitz`]), spectra of evenly or unevenly
+//! sampled histories ([`spectrum`]).
+
+pub mod linalg;
+pub mod spectrum;
+pub mod toeplitz;

@@ -1,0 +1,125 @@
+//! A run: the stepper's state with what each step shows, fed to observers
+//! until the end, an interruption or a divergence.
+
+use crate::observe::frame::{Frame, Observer, RunEnd};
+use crate::observe::line::LineObservation;
+use crate::observe::observation::{Observation, Scales};
+use crate::time::model::Model;
+use crate::time::stepper::Stepper;
+use crate::water::WaterState;
+use nalgebra::DVector;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A run of a [`Model`]: its state, stepped, and the observation of the
+/// current step.
+pub struct Simulation<'m> {
+    stepper: Stepper<'m>,
+    running: LineObservation,
+    obs: Observation,
+    scales: Scales,
+}
+
+impl<'m> Simulation<'m> {
+    /// The state at t = 0 (eq. 14–16 with the initial accelerations of D2),
+    /// observed.
+    pub fn new(model: &'m Model) -> Simulation<'m> {
+        let stepper = Stepper::new(model);
+        let (running, obs) = LineObservation::start(&stepper);
+        Simulation {
+            stepper,
+            running,
+            obs,
+            scales: Scales::of(&model.config),
+        }
+    }
+
+    /// Current step number.
+    pub fn step_number(&self) -> usize {
+        self.stepper.step_number()
+    }
+
+    /// Observation of the current state.
+    pub fn observation(&self) -> &Observation {
+        &self.obs
+    }
+
+    /// Water potentials of the current state.
+    pub fn water_state(&self) -> &WaterState {
+        self.stepper.water_state()
+    }
+
+    /// Modal displacement x = [q; Q].
+    pub fn modal(&self) -> &DVector<f64> {
+        self.stepper.modal()
+    }
+
+    /// The state as the stepper holds it.
+    pub fn stepper(&self) -> &Stepper<'m> {
+        &self.stepper
+    }
+
+    /// The frame observers see for the current state.
+    pub fn frame(&self) -> Frame<'_> {
+        let model = self.stepper.model();
+        Frame {
+            obs: &self.obs,
+            water: self.stepper.water_state(),
+            mesh: model.mesh(),
+            scales: self.scales,
+            gravity: model.config.gravity,
+            design: &model.design,
+        }
+    }
+
+    /// Advance one step and observe it. On a non-finite state (or a gear
+    /// contact set that cannot be made consistent) the step is not taken
+    /// and the cause is returned.
+    pub fn advance(&mut self) -> Result<(), String> {
+        self.stepper.advance()?;
+        self.running.update(&self.stepper, &mut self.obs);
+        Ok(())
+    }
+
+    /// Run to the configured end (or until `stop` is set), feeding
+    /// `observer` the initial state and every step.
+    ///
+    /// The loop runs on a worker of the rayon pool, so each step's two
+    /// mirror blocks are shared through the worker's own queue: the loop
+    /// allocates nothing.
+    pub fn run(
+        &mut self,
+        observer: &mut dyn Observer,
+        stop: &AtomicBool,
+    ) -> anyhow::Result<RunEnd> {
+        rayon::scope(|_| self.run_here(observer, stop))
+    }
+
+    fn run_here(
+        &mut self,
+        observer: &mut dyn Observer,
+        stop: &AtomicBool,
+    ) -> anyhow::Result<RunEnd> {
+        let total = self.stepper.model().steps();
+        if self.step_number() == 0 {
+            observer.observe(&self.frame())?;
+        }
+        let end = loop {
+            let step = self.step_number();
+            if step >= total {
+                break RunEnd::Completed { steps: step };
+            }
+            if stop.load(Ordering::Relaxed) {
+                break RunEnd::Interrupted { steps: step };
+            }
+            if let Err(cause) = self.advance() {
+                break RunEnd::Diverged {
+                    step: step + 1,
+                    cause,
+                };
+            }
+            observer.observe(&self.frame())?;
+        };
+        observer.finish(&end)?;
+        Ok(end)
+    }
+}

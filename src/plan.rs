@@ -1,0 +1,208 @@
+//! From a configuration to what the model runs: every default that follows
+//! from other fields or from the physics, resolved one layer above the
+//! configuration (which is data and rules only). The free-surface element
+//! length (D9) and the log kernel's length (D11, the span), the absorbing
+//! zone's strength (from its length, [`crate::water::zone::default_strength`]),
+//! the time scheme's parameters, the water operator (`fast` wherever its
+//! structure holds, [`crate::water::fast::applicability`]) and the output
+//! points. [`written`] is the inverse: a resolved configuration with those
+//! defaults left out again, so that they follow an edit of the fields they
+//! come from.
+
+use crate::config::rules::Problems;
+use crate::config::{
+    Config, ConfigError, ConfigErrors, SchemeName, WaterOperator, ZoneForm, ZoneRamp,
+    DEFAULT_RHO_INFINITY,
+};
+use crate::structure::motion::Rollout;
+use crate::water::mesh::Mesh;
+
+/// Check every rule, then fill every default that depends on other fields
+/// (the model's resolved inputs: what [`crate::time::model::Model`] runs).
+pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
+    let mut config = config;
+    let mut errors = config.problems();
+    if errors.is_empty() {
+        errors = motion_problems(&config);
+    }
+    if !errors.is_empty() {
+        return Err(ConfigErrors(errors));
+    }
+    let fb = &config.floating_beam;
+    let w = &mut config.water;
+    let free_len = *w
+        .free_surface_element_length
+        .get_or_insert(fb.length / w.interface_elements as f64);
+    let span = fb.length + 2.0 * w.free_surface_elements_per_side as f64 * free_len;
+    w.log_kernel_length.get_or_insert(span);
+    if let Some(z) = &mut w.absorbing_zone {
+        let g = config.gravity;
+        z.strength
+            .get_or_insert_with(|| crate::water::zone::default_strength(z.length, g));
+        z.form.get_or_insert(ZoneForm::Both);
+        z.ramp.get_or_insert(ZoneRamp::Quadratic);
+    }
+    let tm = &mut config.time;
+    match tm.scheme {
+        SchemeName::Newmark => {
+            tm.newmark_alpha.get_or_insert(0.25);
+            tm.newmark_delta.get_or_insert(0.5);
+        }
+        SchemeName::GeneralizedAlpha => {
+            tm.rho_infinity.get_or_insert(DEFAULT_RHO_INFINITY);
+        }
+    }
+    // The operator: `fast` wherever it applies; asked for where it
+    // cannot, refused with the reason.
+    let applies = crate::water::fast::applicability(&Mesh::from_config(&config));
+    let w = &mut config.water;
+    match (w.operator, applies) {
+        (None, Ok(_)) => w.operator = Some(WaterOperator::Fast),
+        (None, Err(_)) => w.operator = Some(WaterOperator::Dense),
+        (Some(WaterOperator::Fast), Err(why)) => {
+            return Err(ConfigErrors(vec![ConfigError {
+                path: "water.operator".into(),
+                value: "\"fast\"".into(),
+                rule: format!("the fast operator does not apply: {why}; use \"dense\""),
+            }]))
+        }
+        _ => {}
+    }
+    let half = 0.5 * fb.length;
+    config
+        .output
+        .floating_points
+        .get_or_insert_with(|| vec![-half, -0.5 * half, 0.0, 0.5 * half, half]);
+    config.output.landing_points.get_or_insert(21);
+    Ok(config)
+}
+
+/// A resolved configuration as `landing-fsi config` writes it: every
+/// value, except those equal to a default that follows from other
+/// fields or from the time scheme, which are left out so that they
+/// follow an edit of those fields instead of going stale:
+/// `output.floating_points` (the ends, quarter points and middle of
+/// `floating_beam.length`), `water.free_surface_element_length` (L/N_S),
+/// `water.log_kernel_length` (the span), `water.operator` (`fast` where
+/// it applies, else `dense`), `water.absorbing_zone.strength` (from its
+/// length) and the scheme's parameters at their defaults
+/// (`newmark_alpha` 1/4, `newmark_delta` 1/2, `rho_infinity`
+/// [`DEFAULT_RHO_INFINITY`]), so that `time.scheme` alone switches the
+/// scheme. Reading it back resolves to `self`.
+pub fn written(config: &Config) -> Config {
+    let mut c = config.clone();
+    let fb = &c.floating_beam;
+    let half = 0.5 * fb.length;
+    if c.output.floating_points.as_deref() == Some(&[-half, -0.5 * half, 0.0, 0.5 * half, half][..])
+    {
+        c.output.floating_points = None;
+    }
+    let w = &mut c.water;
+    let free_len = w.free_surface_element_length;
+    if free_len == Some(fb.length / w.interface_elements as f64) {
+        w.free_surface_element_length = None;
+    }
+    if let Some(free_len) = free_len {
+        let span = fb.length + 2.0 * w.free_surface_elements_per_side as f64 * free_len;
+        if w.log_kernel_length == Some(span) {
+            w.log_kernel_length = None;
+        }
+    }
+    if let Some(z) = &mut w.absorbing_zone {
+        if z.strength == Some(crate::water::zone::default_strength(z.length, c.gravity)) {
+            z.strength = None;
+        }
+    }
+    let fast_applies = crate::water::fast::applicability(&Mesh::from_config(config)).is_ok();
+    let default_operator = if fast_applies {
+        WaterOperator::Fast
+    } else {
+        WaterOperator::Dense
+    };
+    if c.water.operator == Some(default_operator) {
+        c.water.operator = None;
+    }
+    let tm = &mut c.time;
+    if tm.newmark_alpha == Some(0.25) {
+        tm.newmark_alpha = None;
+    }
+    if tm.newmark_delta == Some(0.5) {
+        tm.newmark_delta = None;
+    }
+    if tm.rho_infinity == Some(DEFAULT_RHO_INFINITY) {
+        tm.rho_infinity = None;
+    }
+    c
+}
+
+/// Which operator a resolved configuration runs and why, in one line
+/// (what `landing-fsi check` reports).
+pub fn operator_plan(c: &Config, mesh: &Mesh) -> (WaterOperator, String) {
+    let op = c.water.operator.unwrap_or(WaterOperator::Fast);
+    let applies = crate::water::fast::applicability(mesh);
+    let (nf, ns) = (mesh.free_per_side, mesh.len() - 2 * mesh.free_per_side);
+    let why = match (op, applies) {
+        (WaterOperator::Fast, Ok(why)) => format!(
+            "fast: {why}; FFT products, the structure's {ns} elements eliminated, O(N_f log N_f + N_f·{ns}) a step"
+        ),
+        (WaterOperator::Fast, Err(why)) => format!("fast, which does not apply: {why}"),
+        (WaterOperator::Dense, Ok(_)) => format!(
+            "dense: as water.operator asks (the reference E G, N·N_f = {} products a step; \"fast\" would apply)",
+            mesh.len() * nf
+        ),
+        (WaterOperator::Dense, Err(why)) => format!(
+            "dense: the fast operator does not apply ({why}); E G, N·N_f = {} products a step",
+            mesh.len() * nf
+        ),
+    };
+    (op, why)
+}
+
+/// The rules that need the physics, checked once every field is sound on
+/// its own: the prescribed roll-out must keep the contact point, and every
+/// unit's, on the deck until `time.end`.
+fn motion_problems(c: &Config) -> Vec<ConfigError> {
+    let mut p = Problems::default();
+    let (fb, t, tm) = (&c.floating_beam, &c.touchdown, &c.time);
+    let units = c.gear.units();
+    let half = 0.5 * fb.length;
+    let (lo, hi) = Rollout::of(c).range(tm.end);
+    if lo >= -half && hi <= half {
+        for (i, u) in units.iter().enumerate() {
+            let (a, b) = (lo + u.position, hi + u.position);
+            if a < -half || b > half {
+                let x = if a < -half { a } else { b };
+                p.push(
+                    &c.gear.path(i, "position"),
+                    u.position,
+                    format!(
+                        "the unit's contact point X_C + position leaves the deck (reaches X = {x:.6} m; deck is [{}, {}] m) before time.end = {}",
+                        -half, half, tm.end
+                    ),
+                );
+            }
+        }
+    }
+    if lo < -half || hi > half {
+        let (where_, x) = if lo < -half {
+            ("leaves", lo)
+        } else {
+            ("leaves", hi)
+        };
+        p.push(
+            "touchdown",
+            format!("x {} vx {} ax {}", t.x, t.vx, t.ax),
+            format!(
+                "the contact point {where_} the deck (reaches X = {x:.6} m; deck is [{}, {}] m) before time.end = {}",
+                -half, half, tm.end
+            ),
+        );
+    }
+    p.0
+}
+
+/// The paper's §7.2 case resolved: what a run of `landing-fsi run` with no
+/// configuration computes.
+pub fn paper() -> Config {
+    resolve(Config::paper()).expect("the embedded paper case is valid")
+}

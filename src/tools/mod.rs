@@ -1,0 +1,8 @@
+//! What is done with configurations and archives: [`check`] (what a
+//! configuration implies), [`diff`] (where and by how much two runs
+//! differ), [`sweep`] (parameter sweeps and their index).
+
+pub mod check;
+pub mod diff;
+pub mod sweep;
+pub mod zone_reflection;
