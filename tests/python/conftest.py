@@ -3,11 +3,138 @@
 import json
 import os
 import pathlib
+import signal
 import subprocess
+import time
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+# --------------------------------------------------------------------------
+# No process outlives the suite (issue 31)
+
+#: Set in this process's environment for the whole session, so inherited by
+#: every process the suite starts, also one whose parent has ended (an
+#: orphan, adopted by init: no longer a descendant of pytest).
+SUITE_MARK = "LANDING_FSI_TEST_SUITE"
+_MARK = f"{SUITE_MARK}={os.getpid()}-{time.time_ns()}".encode()
+
+
+def _read(path: str) -> bytes:
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def processes() -> dict:
+    """pid → dict(ppid, pgid, state, start, cmdline, marked) of the
+    processes /proc shows (marked: started by this test session)."""
+    found = {}
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = _read(f"/proc/{entry.name}/stat").decode(errors="replace")
+            cmdline = _read(f"/proc/{entry.name}/cmdline").replace(b"\0", b" ").decode(errors="replace").strip()
+            try:
+                marked = _MARK in _read(f"/proc/{entry.name}/environ").split(b"\0")
+            except PermissionError:
+                marked = False  # another user's
+        except (FileNotFoundError, ProcessLookupError):
+            continue  # it ended meanwhile
+        comm = stat[stat.index("(") + 1:stat.rindex(")")]
+        rest = stat[stat.rindex(")") + 2:].split()  # fields 3 (state), 4 (ppid), 5 (pgid), … 22 (start time)
+        found[int(entry.name)] = dict(ppid=int(rest[1]), pgid=int(rest[2]), state=rest[0], start=int(rest[19]),
+                                      cmdline=cmdline or f"[{comm}]", marked=marked)
+    return found
+
+
+def started_here() -> dict:
+    """(pid, start time) → command line of every living process this session
+    started: the descendants of this process, and the marked ones (orphans
+    included). Zombies, which have ended, are left out."""
+    table = processes()
+    children = {}
+    for pid, p in table.items():
+        children.setdefault(p["ppid"], []).append(pid)
+    mine, todo = set(), list(children.get(os.getpid(), []))
+    while todo:
+        pid = todo.pop()
+        mine.add(pid)
+        todo.extend(children.get(pid, []))
+    mine |= {pid for pid, p in table.items() if p["marked"]}
+    mine.discard(os.getpid())
+    return {(pid, table[pid]["start"]): table[pid]["cmdline"] for pid in mine if table[pid]["state"] != "Z"}
+
+
+def in_group(pgid: int) -> dict:
+    """pid → command line of the living processes of process group `pgid`."""
+    return {pid: p["cmdline"] for pid, p in processes().items() if p["pgid"] == pgid and p["state"] != "Z"}
+
+
+def stop_group(proc: subprocess.Popen, sig=signal.SIGTERM, timeout=20):
+    """End the process group of `proc` (started with start_new_session=True,
+    so the group is its and its descendants'): `sig` to the whole group,
+    then SIGKILL to it if `proc` has not ended within `timeout` s or any
+    other process of the group is left once it has. `proc`'s exit code
+    (negative: the signal that ended it). Fails if a process of the group
+    outlives the SIGKILL."""
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        pass  # the whole group has ended already
+    try:
+        code = proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        code = None
+    if code is None or in_group(proc.pid):
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        if code is None:
+            code = proc.wait()
+    deadline = time.monotonic() + 30  # SIGKILL cannot be caught: only the kernel's own delay
+    while in_group(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    left = in_group(proc.pid)
+    assert not left, f"still running after SIGKILL to its process group: {left}"
+    return code
+
+
+_FIRST_SEEN = {}  # (pid, start time) → the test after which it was first seen running
+
+
+@pytest.fixture(scope="session", autouse=True)
+def no_process_outlives_the_suite():
+    """Fails the session if a process the suite started is still running at
+    its end, naming each with the test after which it was first seen; then
+    ends them (SIGKILL), so that a failing run leaves nothing either."""
+    name, value = _MARK.decode().split("=", 1)
+    os.environ[name] = value
+    before = set(started_here())
+    yield
+    left = {k: v for k, v in started_here().items() if k not in before}
+    if not left:
+        return
+    lines = [f"  pid {pid}: {cmd}  (first seen after {_FIRST_SEEN.get((pid, start), 'the last test')})"
+             for (pid, start), cmd in sorted(left.items())]
+    for pid, _ in left:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    pytest.fail(f"{len(left)} process(es) started by the test suite still running at its end "
+                f"(now sent SIGKILL):\n" + "\n".join(lines), pytrace=False)
+
+
+@pytest.fixture(autouse=True)
+def _note_started_processes(request):
+    """Which test a process was first seen running after (for the message above)."""
+    yield
+    for key in started_here():
+        _FIRST_SEEN.setdefault(key, request.node.nodeid)
 
 
 @pytest.fixture(scope="session")

@@ -2,6 +2,7 @@
 (`rerun rrd verify`, the Python chunk reader `rerun.chunk.RrdReader`) and
 checked against the archive as the stock `mcap` reader sees it."""
 
+import importlib.util
 import json
 import os
 import pathlib
@@ -21,10 +22,12 @@ from mcap.records import Chunk, Message
 from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import Writer
 
-from conftest import ROOT, small_config
+from conftest import ROOT, small_config, stop_group
 
 REPLAY = ROOT / "scripts" / "replay"
 RERUN = pathlib.Path(sys.executable).parent / "rerun"
+#: The viewer binary the `rerun` entry script runs (rerun_cli/__main__.py).
+RERUN_BINARY = pathlib.Path(importlib.util.find_spec("rerun_cli").submodule_search_locations[0]) / "rerun"
 DT_NS = 5_000_000
 
 SERIES = ["F_i", "F_d", "T_d", "W_mid", "p_mid", "compression", "z_mid", "x_contact", "M_mid", "a_landing"]
@@ -646,7 +649,7 @@ def test_a_killed_run_replays_whole_steps_from_t0(binary, tmp_path):
                             stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while not killed.exists() or killed.stat().st_size < 3_000_000:
-        assert time.time() < deadline, "the run did not start"
+        assert time.time() < deadline and proc.poll() is None, "the run did not start"
         time.sleep(0.02)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
@@ -677,7 +680,10 @@ def test_no_viewer_here_says_how_to_save_or_serve(small_archive):
 def test_connect_streams_to_a_viewer_over_grpc(small_archive, tmp_path):
     port = free_port()
     received = tmp_path / "received.rrd"
-    viewer = subprocess.Popen([str(RERUN), "--port", str(port), "--save", str(received)],
+    # The viewer binary itself, not the `rerun` entry script: the script runs
+    # it as a child, which outlived the script when the script was ended
+    # (issue 31). Its group is ended as a whole all the same.
+    viewer = subprocess.Popen([str(RERUN_BINARY), "--port", str(port), "--save", str(received)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         deadline = time.time() + 30
@@ -686,21 +692,36 @@ def test_connect_streams_to_a_viewer_over_grpc(small_archive, tmp_path):
                 socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
                 break
             except OSError:
-                assert time.time() < deadline, "the receiving viewer did not start"
+                assert time.time() < deadline and viewer.poll() is None, "the receiving viewer did not start"
                 time.sleep(0.1)
         done = replay(small_archive, "--connect", f"rerun+http://127.0.0.1:{port}/proxy")
         assert done.returncode == 0, done.stderr
-        time.sleep(1.0)
+        # The replay has sent everything (it flushes before it exits); the
+        # viewer writes it to its file at its own pace. Wait for the file to
+        # hold it all, not for a time that assumes a pace.
+        deadline = time.time() + 60
+        while True:
+            got = _complete(received)
+            if got is not None:
+                break
+            assert time.time() < deadline and viewer.poll() is None, "the viewer did not save what it received"
+            time.sleep(0.1)
     finally:
-        viewer.send_signal(signal.SIGINT)
-        try:
-            viewer.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            viewer.kill()
-            viewer.wait()
-    got = load(received)
+        stop_group(viewer)
     assert ENTITIES <= set(got)
     assert len(got["series/F_i"].step) == 51
+
+
+def _complete(rrd):
+    """The recording in `rrd` once it holds every entity and all 51 steps
+    of the small run; None while the viewer is still writing it."""
+    try:
+        got = load(rrd)
+    except Exception:  # noqa: BLE001 - not there yet, or its last message half written
+        return None
+    if ENTITIES <= set(got) and len(got["series/F_i"].step) == 51:
+        return got
+    return None
 
 
 def _port_free(port):
@@ -727,12 +748,8 @@ def test_serve_hosts_the_web_viewer_until_stopped(small_archive):
         with urllib.request.urlopen("http://127.0.0.1:9090/", timeout=10) as page:
             assert page.status == 200
     finally:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            code = proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            raise
+        # SIGTERM to its whole group: the replay and anything it started.
+        code = stop_group(proc, signal.SIGTERM)
     assert code == 0
 
 
