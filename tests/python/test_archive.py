@@ -75,7 +75,7 @@ def test_killed_run_leaves_chunks_a_streaming_reader_recovers(binary, tmp_path):
     proc = subprocess.Popen([binary, "run", cfg, "-o", out, "-q"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while not out.exists() or out.stat().st_size < 3_000_000:
-        assert time.time() < deadline, "the run did not start"
+        assert time.time() < deadline and proc.poll() is None, "the run did not start"
         time.sleep(0.02)
     proc.send_signal(signal.SIGKILL)
     proc.wait()

@@ -6,16 +6,19 @@ scheduler is a one-line error. Every address is on 127.0.0.1."""
 import json
 import os
 import pathlib
+import re
+import shlex
 import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 
 import psutil
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, stop_group
 
 SWEEP_DASK = ROOT / "scripts" / "sweep-dask"
 DASK = pathlib.Path(sys.executable).parent / "dask"
@@ -158,32 +161,107 @@ def test_a_rerun_skips_every_completed_case(six):
     assert six["second"]["dask"] == six["second"]["rust"], "the same files as landing-fsi sweep's re-run"
 
 
-def start_and_kill_a_worker(binary, sweep, out, *options):
+class Lines:
+    """What a process writes to a pipe, line by line as it comes (read on a thread)."""
+
+    def __init__(self, pipe):
+        self.lines, self.ended = [], False
+        self._cond = threading.Condition()
+        self._thread = threading.Thread(target=self._read, args=(pipe,), daemon=True)
+        self._thread.start()
+
+    def _read(self, pipe):
+        for line in pipe:
+            with self._cond:
+                self.lines.append(line)
+                self._cond.notify_all()
+        with self._cond:
+            self.ended = True
+            self._cond.notify_all()
+
+    def first(self, match, timeout=300):
+        """The first line `match` accepts, once it is written; None if the
+        pipe closed first (or after `timeout` s: a bound for a process that
+        hangs, not a pace it must keep)."""
+        with self._cond:
+            self._cond.wait_for(lambda: self.ended or any(map(match, self.lines)), timeout)
+            return next(filter(match, self.lines), None)
+
+    def text(self):
+        """Every line so far (all of them once the pipe has closed)."""
+        with self._cond:
+            return "".join(self.lines)
+
+    def close(self):
+        """All of it: waits for the pipe to close."""
+        self._thread.join()
+        return self.text()
+
+
+def wait_for(condition, proc, what, timeout=300):
+    """Wait until `condition()` holds, which the process `proc` is sure to
+    bring about while it runs; fails if `proc` ends first (or after
+    `timeout` s: a bound for a process that hangs, not a pace it must keep)."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert proc.poll() is None, f"{what}: the sweep ended first (exit {proc.returncode})"
+        assert time.monotonic() < deadline, f"{what}: not within {timeout} s"
+        time.sleep(0.02)
+
+
+def long_config(path):
+    """A configuration no sweep ends while a test waits: 400 000 steps (the
+    aircraft parked on the beam), on the free surface of `base_config(free_surface=600)`."""
+    config = base_config(end=2000.0, free_surface=600)
+    config["touchdown"].update(vx=0.0, ax=0.0)
+    path.write_text(json.dumps(config))
+    return path
+
+
+def start_and_kill_a_worker(binary, sweep, out, tmp, *options):
     """sweep-dask on a LocalCluster of 2 workers; SIGKILL to the worker
-    process of the first case caught running. The sweep's (returncode,
-    stdout, stderr) and the archive name of the case that was running."""
+    process of the first case's first run once that run has begun its
+    archive. The sweep's (returncode, stdout, stderr) and the archive name
+    of the case that was running.
+
+    The sweep calls the binary through a wrapper that gives that one run
+    (the first `run` call) a configuration it cannot finish first
+    (`long_config`): the worker is killed in the middle of a case however
+    fast or loaded the machine, rather than if a poll happens to catch a
+    short case running. Its retry, and every other call, runs as asked."""
+    held = tmp / "held"
+    wrapper = tmp / "landing-fsi"
+    q = shlex.quote
+    wrapper.write_text(
+        "#!/bin/sh\n"
+        "# The first `run` (landing-fsi run CONFIG -o PART ...): the long configuration instead.\n"
+        f'if [ "$1" = run ] && [ "$3" = -o ] && mkdir {q(str(held))} 2>/dev/null; then\n'
+        f'  echo "$4" > {q(str(held / "part.tmp"))} && mv {q(str(held / "part.tmp"))} {q(str(held / "part"))}\n'
+        "  shift 2\n"
+        f'  exec {q(str(binary))} run {q(str(long_config(tmp / "long.json")))} "$@"\n'
+        "fi\n"
+        f'exec {q(str(binary))} "$@"\n')
+    wrapper.chmod(0o755)
     env = dict(os.environ, LANDING_PYTHON=sys.executable)
-    proc = subprocess.Popen([str(SWEEP_DASK), sweep, "-o", out, "--workers", "2", "--binary", binary,
+    proc = subprocess.Popen([str(SWEEP_DASK), sweep, "-o", out, "--workers", "2", "--binary", wrapper,
                              "--dashboard", "127.0.0.1:0", "--threads", "1", *map(str, options)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-    killed = None
-    deadline = time.monotonic() + 90
-    while killed is None and time.monotonic() < deadline and proc.poll() is None:
-        time.sleep(0.01)
-        if not out.is_dir() or not any(p.suffix == ".part" for p in out.iterdir()):
-            continue  # (cheap: the cluster is starting)
-        for run in psutil.process_iter(["cmdline"]):
-            cmd = run.info["cmdline"] or []
-            part = next((a for a in cmd if a.startswith(str(out)) and a.endswith(".part")), None)
-            if part and cmd[0] == str(binary):
-                worker = run.parent()
-                assert worker is not None and "python" in worker.name().lower(), worker
-                worker.send_signal(signal.SIGKILL)
-                killed = (part, run)
-                break
-    stdout, stderr = proc.communicate(timeout=120)
-    assert killed is not None, f"no case was caught running\n{stderr}"
-    part, run = killed
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            start_new_session=True)
+    try:
+        err = Lines(proc.stderr)
+        wait_for(lambda: (held / "part").exists(), proc, "the first run's start")
+        part = (held / "part").read_text().strip()
+        wait_for(lambda: pathlib.Path(part).exists(), proc, f"the held run's {part}")
+        run = next(p for p in psutil.process_iter(["cmdline"]) if part in (p.info["cmdline"] or []))
+        assert run.info["cmdline"][0] == str(binary), run.info["cmdline"]
+        worker = run.parent()
+        assert worker is not None and "python" in worker.name().lower(), worker
+        worker.send_signal(signal.SIGKILL)
+        proc.wait(timeout=300)
+        stdout, stderr = proc.stdout.read(), err.close()
+    finally:
+        if proc.poll() is None:
+            stop_group(proc, signal.SIGKILL)
     run.wait(timeout=10)  # the run died with its worker
     archive = pathlib.Path(part).name[1:].split(".mcap.")[0] + ".mcap"
     return proc.returncode, stdout, stderr, archive
@@ -194,12 +272,10 @@ def test_a_worker_killed_in_the_middle_of_a_case(binary, tmp_path):
     a worker, every case ends completed, no temporary file is left, and every
     archive is the one `landing-fsi sweep` writes."""
     cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(3)]
-    # 200 steps on a 600-element free surface: about half a second each on
-    # an idle machine (long enough to be caught running), little to read
-    # back for the index.
+    # 200 steps on a 600-element free surface: little to read back for the index.
     sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
     out = tmp_path / "dask"
-    code, _, stderr, _ = start_and_kill_a_worker(binary, sweep, out)
+    code, _, stderr, _ = start_and_kill_a_worker(binary, sweep, out, tmp_path)
     assert code == 0, stderr
     assert sorted(p.name for p in out.iterdir()) == sorted([f"c{k}.mcap" for k in range(3)] + ["index.json", "index.csv"])
     assert all(e["status"] == "completed" for e in index(out).values())
@@ -216,7 +292,7 @@ def test_retries_counts_the_attempts_of_the_case_that_was_running(binary, tmp_pa
     cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(4)]
     sweep = write_sweep(tmp_path / "kill.json", base_config(end=1.0, free_surface=600), cases)
     out = tmp_path / "dask"
-    code, _, stderr, archive = start_and_kill_a_worker(binary, sweep, out, "--retries", 0)
+    code, _, stderr, archive = start_and_kill_a_worker(binary, sweep, out, tmp_path, "--retries", 0)
     assert code == 1, stderr
     ix = index(out)
     lost = archive.removesuffix(".mcap")
@@ -243,8 +319,15 @@ def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_pa
     has ended: exit 130, no run left behind, no temporary file, and the
     index names as completed exactly the cases whose archives are in DIR
     (also one that ended while the sweep was being stopped), the others as
-    not run."""
-    cases = [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(8)]
+    not run.
+
+    The signal goes when the sweep prints its first case's end (its
+    progress line), and the sweep cannot have ended by then: its first
+    case, `long`, runs 400 000 steps. (The test once waited for an archive
+    in DIR with 8 short cases: on a loaded machine all 8 ended first, and
+    no Ctrl-C was sent.)"""
+    long = {"name": "long", "set": {"time.end": 2000.0, "touchdown.vx": 0.0, "touchdown.ax": 0.0}}
+    cases = [long] + [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(7)]
     sweep = write_sweep(tmp_path / "int.json", base_config(end=1.0, free_surface=600), cases)
     out = tmp_path / "dask"
     env = dict(os.environ, LANDING_PYTHON=sys.executable)
@@ -252,11 +335,16 @@ def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_pa
                              "--dashboard", "127.0.0.1:0", "--threads", "1"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
                             start_new_session=True)
-    deadline = time.monotonic() + 90
-    while time.monotonic() < deadline and proc.poll() is None and not list(out.glob("*.mcap")):
-        time.sleep(0.02)
-    os.killpg(proc.pid, signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=120)
+    try:
+        err = Lines(proc.stderr)
+        ended = err.first(lambda line: re.match(r"\[\d+/8\] ", line))
+        assert ended and ended.startswith("[1/8] c") and ": completed" in ended, err.text()
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=300)
+        stdout, stderr = proc.stdout.read(), err.close()
+    finally:
+        if proc.poll() is None:
+            stop_group(proc, signal.SIGKILL)
     assert proc.returncode == 130, stderr
     assert "interrupted" in stderr and "Traceback" not in stderr, stderr
     archives = {p.name.removesuffix(".mcap") for p in out.glob("*.mcap")}
@@ -264,7 +352,7 @@ def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_pa
     ix = index(out)
     assert {n for n, e in ix.items() if e["status"] == "completed"} == archives
     assert all(e["error"] == "not run (the sweep was stopped)" for n, e in ix.items() if n not in archives)
-    assert len(archives) < len(cases), "stopped before the end"
+    assert "long" not in archives and len(archives) < len(cases), "stopped before the end"
     left = [p for p in psutil.process_iter(["cmdline"]) if any(str(out) in a for a in p.info["cmdline"] or [])]
     assert not left, left
 
