@@ -22,7 +22,11 @@ fn stdout_of(cmd: &mut Command) -> Option<String> {
 /// A git command's output. `GIT_OPTIONAL_LOCKS=0`: `git status` reads the
 /// index without writing back the stat information it refreshed.
 fn git(args: &[&str]) -> Option<String> {
-    stdout_of(Command::new("git").env("GIT_OPTIONAL_LOCKS", "0").args(args))
+    stdout_of(
+        Command::new("git")
+            .env("GIT_OPTIONAL_LOCKS", "0")
+            .args(args),
+    )
 }
 
 /// Where git keeps `name` (`.git/HEAD`, or the common folder's for a
@@ -82,7 +86,14 @@ fn main() {
         }
     }
     // The dirty flag depends on every tracked source file of the build.
-    for p in ["build.rs", "Cargo.toml", "Cargo.lock", "src", "schemas", "examples"] {
+    for p in [
+        "build.rs",
+        "Cargo.toml",
+        "Cargo.lock",
+        "src",
+        "schemas",
+        "examples",
+    ] {
         watch(Path::new(p));
     }
 }

@@ -1,5 +1,5 @@
-//! What a new user does: clone the repository, `cargo build --release`,
-//! build again. The second build compiles nothing of `landing-fsi` (issue
+//! What a new user does: clone the repository, build (`cargo build --release`;
+//! here `cargo check`, see below), build again. The second build compiles nothing of `landing-fsi` (issue
 //! 30: the build script's `git status` rewrote `.git/index`, which it
 //! watched, so the second build ran it again and compiled the crate a
 //! second time). And the archive's build metadata stays right: the clone's
@@ -13,7 +13,13 @@
 //! build's target folder, which `cargo test` keeps locked while the tests
 //! run (a build into it would wait forever).
 //!
-//! `--release` because that is the README's build (`cargo run --release`).
+//! The builds are `cargo check`: it runs the build script and fingerprints
+//! the crate exactly as `cargo build --release` does (the fault was the
+//! build script's, in every profile), without a second optimised build of
+//! every dependency, minutes on a fresh CI machine. The commit and dirty
+//! flag are read where the binary gets them: the environment the build
+//! script hands the compiler (`build-script-executed`, which cargo reports
+//! for a fresh build script too).
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -55,6 +61,8 @@ fn git(dir: &Path) -> Command {
 struct Build {
     /// `landing-fsi`'s artifacts (lib, bins, build script): (target name, fresh).
     artifacts: Vec<(String, bool)>,
+    /// What the build script put in the compiler's environment.
+    stamped: Vec<(String, String)>,
     stderr: String,
 }
 
@@ -77,40 +85,52 @@ fn cargo(clone: &Path, target: &Path) -> Command {
 }
 
 fn build(clone: &Path, target: &Path) -> Build {
-    let out = run(cargo(clone, target).args([
-        "build",
-        "--release",
-        "--locked",
-        "--message-format=json",
-    ]));
+    let out = run(cargo(clone, target).args(["check", "--locked", "--message-format=json"]));
     let manifest = clone.join("Cargo.toml");
-    let artifacts = String::from_utf8_lossy(&out.stdout)
+    let messages: Vec<Value> = String::from_utf8_lossy(&out.stdout)
         .lines()
         .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+        .filter(|m| {
+            // Artifacts name the manifest; build scripts only the package,
+            // whose id holds the clone's path.
+            m["manifest_path"].as_str().map(Path::new) == Some(manifest.as_path())
+                || m["package_id"]
+                    .as_str()
+                    .is_some_and(|id| id.contains(&*clone.to_string_lossy()))
+        })
+        .collect();
+    let artifacts = messages
+        .iter()
         .filter(|m| m["reason"] == "compiler-artifact")
-        .filter(|m| m["manifest_path"].as_str().map(Path::new) == Some(manifest.as_path()))
         .map(|m| {
             let kind = m["target"]["kind"][0].as_str().unwrap_or("?").to_string();
             let name = m["target"]["name"].as_str().unwrap_or("?").to_string();
             (format!("{name} ({kind})"), m["fresh"] == true)
         })
         .collect();
+    let stamped = messages
+        .iter()
+        .filter(|m| m["reason"] == "build-script-executed")
+        .flat_map(|m| m["env"].as_array().cloned().unwrap_or_default())
+        .filter_map(|kv| Some((kv[0].as_str()?.to_string(), kv[1].as_str()?.to_string())))
+        .collect();
     Build {
         artifacts,
+        stamped,
         stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
     }
 }
 
-/// The build metadata a run of the clone's binary archives: (commit, dirty).
-fn archived_build(bin: &Path, config: &Path, dir: &Path) -> (String, String) {
-    let archive = dir.join("run.mcap");
-    let _ = std::fs::remove_file(&archive);
-    run(Command::new(bin).arg("run").arg(config).arg("-o").arg(&archive).arg("-q"));
-    let out = run(Command::new(bin).arg("info").arg("--json").arg(&archive));
-    let info: Value = serde_json::from_slice(&out.stdout).expect("info --json");
-    let m = &info["metadata"];
-    let get = |k: &str| m[k].as_str().unwrap_or_else(|| panic!("no {k} in {m}")).to_string();
-    (get("git_commit"), get("git_dirty"))
+/// The build metadata the clone's binary would archive: (commit, dirty).
+fn archived_build(b: &Build) -> (String, String) {
+    let get = |k: &str| {
+        b.stamped
+            .iter()
+            .find(|(name, _)| name == k)
+            .map(|(_, v)| v.clone())
+            .unwrap_or_else(|| panic!("the build script set no {k}: {:?}\n{}", b.stamped, b.stderr))
+    };
+    (get("LANDING_FSI_GIT_COMMIT"), get("LANDING_FSI_GIT_DIRTY"))
 }
 
 #[test]
@@ -129,13 +149,14 @@ fn a_fresh_clone_builds_once_and_archives_its_commit_and_dirty_flag() {
         .status()
         .expect("git diff");
     if !committed.success() {
-        eprintln!("note: build.rs or Cargo.toml has uncommitted changes; this test builds HEAD ({head})");
+        eprintln!(
+            "note: build.rs or Cargo.toml has uncommitted changes; this test builds HEAD ({head})"
+        );
     }
 
-    let tmp = TempDir(std::env::temp_dir().join(format!(
-        "landing-fsi-fresh-clone-{}",
-        std::process::id()
-    )));
+    let tmp = TempDir(
+        std::env::temp_dir().join(format!("landing-fsi-fresh-clone-{}", std::process::id())),
+    );
     let _ = std::fs::remove_dir_all(&tmp.0);
     std::fs::create_dir_all(&tmp.0).expect("temp dir");
     let clone = tmp.0.join("landing-fsi");
@@ -146,7 +167,10 @@ fn a_fresh_clone_builds_once_and_archives_its_commit_and_dirty_flag() {
 
     let first = build(&clone, &target);
     assert!(
-        first.compiled().iter().any(|a| a.starts_with("landing_fsi (lib)")),
+        first
+            .compiled()
+            .iter()
+            .any(|a| a.starts_with("landing_fsi (lib)")),
         "the first build of a new clone compiles the crate: {:?}\n{}",
         first.artifacts,
         first.stderr
@@ -164,18 +188,9 @@ fn a_fresh_clone_builds_once_and_archives_its_commit_and_dirty_flag() {
         second.stderr
     );
 
-    // The archive's build metadata, as a user of the clone sees it.
-    let bin = target.join("release").join("landing-fsi");
-    let mut config: Value = serde_json::from_str(
-        &std::fs::read_to_string(clone.join("examples/paper-7.2.json")).expect("example"),
-    )
-    .expect("json");
-    config["water"]["free_surface_elements_per_side"] = 100.into();
-    config["time"]["end"] = 0.05.into();
-    let config_path = tmp.0.join("small.json");
-    std::fs::write(&config_path, config.to_string()).expect("config");
+    // The build metadata, as the clone's binary would archive it.
     let clean = (head.clone(), "false".to_string());
-    assert_eq!(archived_build(&bin, &config_path, &tmp.0), clean, "a fresh clone");
+    assert_eq!(archived_build(&second), clean, "a fresh clone");
 
     // Edit a tracked file: dirty. Undo the edit by writing the file back as
     // it was (as an editor does; the index then holds a stale stat of it):
@@ -186,15 +201,19 @@ fn a_fresh_clone_builds_once_and_archives_its_commit_and_dirty_flag() {
     changed.extend_from_slice(b"\n// an edit\n");
     std::fs::write(&edited, &changed).expect("edit");
     let dirty = build(&clone, &target);
-    assert!(!dirty.compiled().is_empty(), "an edit is built\n{}", dirty.stderr);
+    assert!(
+        !dirty.compiled().is_empty(),
+        "an edit is built\n{}",
+        dirty.stderr
+    );
     assert_eq!(
-        archived_build(&bin, &config_path, &tmp.0),
+        archived_build(&dirty),
         (head.clone(), "true".to_string()),
         "src/lib.rs edited"
     );
     std::fs::write(&edited, &original).expect("undo");
-    build(&clone, &target);
-    assert_eq!(archived_build(&bin, &config_path, &tmp.0), clean, "the edit undone");
+    let undone = build(&clone, &target);
+    assert_eq!(archived_build(&undone), clean, "the edit undone");
     let again = build(&clone, &target);
     assert!(
         again.compiled().is_empty(),
@@ -205,6 +224,6 @@ fn a_fresh_clone_builds_once_and_archives_its_commit_and_dirty_flag() {
 
     // The artifacts of this clone's crate are not kept (the dependencies are).
     let _ = cargo(&clone, &target)
-        .args(["clean", "--release", "--package", "landing-fsi"])
+        .args(["clean", "--package", "landing-fsi"])
         .output();
 }
