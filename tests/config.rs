@@ -49,6 +49,9 @@ fn resolved_full() -> Value {
     full["lift"] = json!({ "fraction": 0.5, "law": "speed-squared" });
     full["water"]["absorbing_zone"] =
         json!({ "length": 30.0, "strength": 0.9, "form": "both", "ramp": "quadratic" });
+    // A bed, with the operator that takes one.
+    full["water"]["depth"] = json!(2.0);
+    full["water"]["operator"] = json!("dense");
     full
 }
 
@@ -260,6 +263,7 @@ fn schema_properties_are_exactly_the_struct_fields() {
             "water.absorbing_zone.strength",
             "water.absorbing_zone.form",
             "water.absorbing_zone.ramp",
+            "water.depth",
         ] {
             if !in_struct.contains(p) {
                 expected.remove(p);

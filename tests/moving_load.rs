@@ -76,6 +76,7 @@ fn reference(c: &Config) -> FloatingBeam {
         mass: c.floating_beam.mass_per_length,
         density: c.water.density,
         gravity: c.gravity,
+        depth: c.water.depth,
     }
 }
 

@@ -317,6 +317,10 @@ pub struct Water {
     /// src/water/zone.rs); absent = none (the truncated surface reflects).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub absorbing_zone: Option<AbsorbingZone>,
+    /// Water depth h (m): a flat, impermeable sea bed at Z = −h under the
+    /// whole water (D13); absent = infinitely deep, the paper's water.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<f64>,
 }
 
 /// The absorbing zone (D12): over the outer `length` of each free surface

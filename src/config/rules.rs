@@ -155,6 +155,17 @@ impl Config {
         if let Some(r0) = w.log_kernel_length {
             p.positive("water.log_kernel_length", r0);
         }
+        if let Some(h) = w.depth {
+            p.positive("water.depth", h);
+            let d = fb.draft;
+            if h.is_finite() && h > 0.0 && d.is_finite() && h <= d {
+                p.push(
+                    "water.depth",
+                    h,
+                    format!("must exceed floating_beam.draft = {d} m (the bed lies below the beam's bottom)"),
+                );
+            }
+        }
         if let Some(z) = &w.absorbing_zone {
             p.positive("water.absorbing_zone.length", z.length);
             if let Some(s) = z.strength {

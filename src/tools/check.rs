@@ -2,6 +2,7 @@
 
 use crate::config::{Config, TimeSchemeKind, WettedSurface, BUOYANCY_TOLERANCE};
 use crate::structure::modal::Structure;
+use crate::water::dispersion;
 use crate::water::mesh::Mesh;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -78,6 +79,9 @@ pub struct CheckReport {
     pub water_operator_reason: String,
     /// The absorbing zone against the waves the run excites (D12), if any.
     pub absorbing_zone: Option<ZoneReport>,
+    /// The water's depth and its critical speeds (D13), if it is finite.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth: Option<DepthReport>,
     /// What looks implausible (the run is not refused), see [`warnings`].
     pub warnings: Vec<Warning>,
 }
@@ -109,6 +113,49 @@ pub struct ZoneReport {
     /// frequencies (dry: the water's added mass lowers the latter, so its
     /// wave is at least this long).
     pub excited: Vec<(String, f64)>,
+}
+
+/// Finite depth as `check` reports it (D13).
+#[derive(Debug, Clone, Serialize)]
+pub struct DepthReport {
+    /// h (m).
+    pub depth: f64,
+    /// √(gh) (m/s): the speed of the longest waves, the fastest there are.
+    pub shallow_water_speed: f64,
+    /// The minimum phase speed of the floating beam's flexural–gravity
+    /// waves over this depth (m/s); a load slower than it excites no
+    /// steady wave.
+    pub minimum_phase_speed: f64,
+    /// The wavelength at that minimum (m).
+    pub minimum_phase_speed_wavelength: f64,
+    /// The touchdown speed |V_X0| (m/s).
+    pub touchdown_speed: f64,
+}
+
+/// How close (relative) the aircraft's speed may come to a critical speed
+/// of the water before `check` warns: the steady response grows without
+/// bound as the speed nears either.
+pub const CRITICAL_SPEED_MARGIN: f64 = 0.1;
+
+/// The depth's report for a configuration (None on deep water).
+fn depth_report(c: &Config) -> Option<DepthReport> {
+    let h = c.water.depth?;
+    let fb = &c.floating_beam;
+    let beam = dispersion::FlexuralGravity {
+        bending_stiffness: fb.bending_stiffness,
+        mass: fb.mass_per_length,
+        density: c.water.density,
+        gravity: c.gravity,
+        depth: Some(h),
+    };
+    let (cmin, lambda) = beam.minimum_phase_speed();
+    Some(DepthReport {
+        depth: h,
+        shallow_water_speed: (c.gravity * h).sqrt(),
+        minimum_phase_speed: cmin,
+        minimum_phase_speed_wavelength: lambda,
+        touchdown_speed: c.touchdown.vx.abs(),
+    })
 }
 
 /// The longest wave an absorbing zone absorbs, as a multiple of its
@@ -223,8 +270,9 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
         });
     }
     let v0 = c.touchdown.vx.abs();
-    if v0 > 0.0 {
-        let wave = 2.0 * PI * v0 * v0 / c.gravity;
+    let depth = c.water.depth;
+    // Over a bed a load faster than √(gh) excites no steady gravity wave.
+    if let Some(wave) = dispersion::wavelength_of_phase_speed(v0, c.gravity, depth) {
         let longest = interface.max(free);
         if longest > wave / ELEMENTS_PER_WAVE {
             out.push(Warning {
@@ -384,6 +432,35 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
             });
         }
     }
+    if let Some(d) = depth_report(c) {
+        let v = d.touchdown_speed;
+        for (kind, name, speed) in [
+            (
+                "near_shallow_water_speed",
+                "the shallow-water speed √(gh)",
+                d.shallow_water_speed,
+            ),
+            (
+                "near_minimum_phase_speed",
+                "the minimum phase speed of the deck's flexural–gravity waves",
+                d.minimum_phase_speed,
+            ),
+        ] {
+            if ((v - speed) / speed).abs() < CRITICAL_SPEED_MARGIN {
+                out.push(Warning {
+                    kind,
+                    fields: vec!["touchdown.vx", "water.depth"],
+                    message: format!(
+                        "the touchdown speed {} m/s is within {:.0} % of {name}, {} m/s over water.depth = {} m: a load moving near it drives a steady response that grows without bound (resonance), so the run's deflections are large and slow to settle; if that is not the question asked, change touchdown.vx or water.depth",
+                        sig(v, 4),
+                        100.0 * CRITICAL_SPEED_MARGIN,
+                        sig(speed, 4),
+                        d.depth
+                    ),
+                });
+            }
+        }
+    }
     if c.touchdown.ax > 0.0 {
         out.push(Warning {
             kind: "accelerating_rollout",
@@ -446,7 +523,7 @@ pub fn radiated_waves(c: &Config) -> Vec<RadiatedWave> {
     .map(|(source, f)| RadiatedWave {
         source,
         frequency: f,
-        wavelength: g / (2.0 * PI * f * f),
+        wavelength: dispersion::wavelength_of_frequency(f, g, c.water.depth),
     })
     .collect()
 }
@@ -459,13 +536,14 @@ fn zone_report(c: &Config, extent: f64, end_time: f64) -> Option<ZoneReport> {
     let longest = ZONE_BAND * z.length;
     // Group speed g T/(4π) over the run time reaches the zone: T = 4π d/(g t).
     let t_reach = 4.0 * PI * distance / (g * end_time);
-    let wave_of = |f: f64| g / (2.0 * PI * f * f);
+    let depth = c.water.depth;
+    let wave_of = |f: f64| dispersion::wavelength_of_frequency(f, g, depth);
     let mut excited = Vec::new();
     let v0 = c.touchdown.vx.abs();
-    if v0 > 0.0 {
+    if let Some(wave) = dispersion::wavelength_of_phase_speed(v0, g, depth) {
         excited.push((
             "aircraft's moving-load wave (phase speed V_X0)".to_string(),
-            2.0 * PI * v0 * v0 / g,
+            wave,
         ));
     }
     let structure = Structure::new(c);
@@ -489,7 +567,7 @@ fn zone_report(c: &Config, extent: f64, end_time: f64) -> Option<ZoneReport> {
         ramp: z.ramp.expect("resolved"),
         distance,
         longest_absorbed: longest,
-        longest_absorbed_period: (2.0 * PI * longest / g).sqrt(),
+        longest_absorbed_period: dispersion::period_of_wavelength(longest, g, depth),
         shortest_reaching: g * t_reach * t_reach / (2.0 * PI),
         excited,
     })
@@ -540,11 +618,11 @@ impl CheckReport {
             .absorbing_zone
             .as_ref()
             .map(|z| crate::water::zone::ZoneRates::new(&mesh, z));
-        let kernel_growth_rate = ((r0 / span - 1.0).abs() > 1e-9).then(|| {
-            crate::water::stability::free_surface_growth_rate_with(
+        let kernel_growth_rate = ((r0 / span - 1.0).abs() > 1e-9 || w.depth.is_some()).then(|| {
+            crate::water::stability::free_surface_growth_rate_in(
                 &mesh,
                 c.gravity,
-                r0,
+                &crate::water::green::Kernel::new(r0, w.depth),
                 zone.as_ref(),
             )
         });
@@ -607,6 +685,7 @@ impl CheckReport {
             kernel_growth_factor: kernel_growth_rate.map(|g| (g * end_time).exp()),
             kernel_growth_rate,
             absorbing_zone,
+            depth: depth_report(c),
             warnings: warnings(c),
         }
     }
@@ -648,6 +727,17 @@ impl fmt::Display for CheckReport {
             )?,
         }
         writeln!(f, "water operator  {}", self.water_operator_reason)?;
+        if let Some(d) = &self.depth {
+            writeln!(
+                f,
+                "water depth     h = {} m (a flat bed, D13): shallow-water speed √(gh) = {} m/s; flexural–gravity waves' minimum phase speed {} m/s (wavelength {} m); touchdown speed {} m/s",
+                d.depth,
+                sig(d.shallow_water_speed, 4),
+                sig(d.minimum_phase_speed, 4),
+                sig(d.minimum_phase_speed_wavelength, 4),
+                sig(d.touchdown_speed, 4)
+            )?;
+        }
         if let Some(z) = &self.absorbing_zone {
             writeln!(
                 f,

@@ -11,7 +11,7 @@
 //! (A x) has symmetric part A₊ s and antisymmetric part A₋ a. The solver
 //! works on the halves: a quarter of the storage and work of each factor.
 
-use crate::water::green::element_integrals;
+use crate::water::green::Kernel;
 use crate::water::mesh::{Element, Mesh};
 use faer::Mat;
 use rayon::prelude::*;
@@ -22,14 +22,18 @@ use std::f64::consts::PI;
 /// collocated at element centres. Used for checks on small boundaries; the
 /// landing solver uses [`MirrorLayers`].
 pub fn layers(elements: &[Element], r0: f64) -> (Mat<f64>, Mat<f64>) {
+    layers_with(elements, &Kernel::deep(r0))
+}
+
+/// [`layers`] with any kernel (over a bed: with its image).
+pub fn layers_with(elements: &[Element], kernel: &Kernel) -> (Mat<f64>, Mat<f64>) {
     let n = elements.len();
-    let ln_r0 = r0.ln();
     let mut l = Mat::zeros(n, n);
     let mut d = Mat::zeros(n, n);
     for (j, e) in elements.iter().enumerate() {
         for (i, p) in elements.iter().enumerate() {
-            let (il, id) = element_integrals(p.centre, e);
-            l[(i, j)] = il - e.length * ln_r0;
+            let (il, id) = kernel.integrals(p.centre, e);
+            l[(i, j)] = il;
             d[(i, j)] = id - if i == j { PI } else { 0.0 };
         }
     }
@@ -140,12 +144,17 @@ pub struct MirrorLayers {
 }
 
 impl MirrorLayers {
-    /// Integrate the reduced layers of `mesh` with kernel length `r0` (m).
+    /// Integrate the reduced layers of `mesh` with kernel length `r0` (m)
+    /// on infinitely deep water.
     pub fn new(mesh: &Mesh, r0: f64) -> MirrorLayers {
+        MirrorLayers::with_kernel(mesh, &Kernel::deep(r0))
+    }
+
+    /// Integrate the reduced layers of `mesh` with `kernel`.
+    pub fn with_kernel(mesh: &Mesh, kernel: &Kernel) -> MirrorLayers {
         let n = mesh.len();
         let mirror = Mirror { n };
         let (ns, na) = (mirror.n_sym(), mirror.n_anti());
-        let ln_r0 = r0.ln();
         let els = &mesh.elements;
         // One row of the half: (L₊, D₊, L₋, D₋) entries for every column.
         let rows: Vec<[Vec<f64>; 4]> = (0..ns)
@@ -153,9 +162,9 @@ impl MirrorLayers {
             .map(|i| {
                 let p = els[i].centre;
                 let entry = |j: usize| {
-                    let (il, id) = element_integrals(p, &els[j]);
+                    let (il, id) = kernel.integrals(p, &els[j]);
                     let diag = if i == j { PI } else { 0.0 };
-                    (il - els[j].length * ln_r0, id - diag)
+                    (il, id - diag)
                 };
                 let mut ls = vec![0.0; ns];
                 let mut ds = vec![0.0; ns];

@@ -61,6 +61,68 @@ pub fn element_integrals(p: Point, e: &Element) -> (f64, f64) {
     (single + v * theta, -theta)
 }
 
+/// The kernel of the water's boundary integral equation (D11, D13):
+/// G = ln(r/R0) on infinitely deep water; over a flat bed at Z = −h, plus
+/// the image of the source about the bed, G = ln(r/R0) + ln(r'/(2h)) with
+/// r' = |p − q'|, q' = (X_q, −2h − Z_q). The image makes ∂G/∂n = 0 on the
+/// bed exactly, so the bed needs no elements; it depends on X only through
+/// X_p − X_q, so the free-surface blocks stay Toeplitz. Its length 2h is
+/// the distance from the free surface to its image: the image term is
+/// ln(1 + O(Z/h, (X/h)²)) and vanishes as h → ∞, so deep water is the limit
+/// of finite depth, with R0 (D11) unchanged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kernel {
+    /// R0 (m).
+    pub length: f64,
+    /// h (m), None for infinitely deep water.
+    pub depth: Option<f64>,
+    ln_r0: f64,
+    ln_image: f64,
+}
+
+impl Kernel {
+    /// ln(r/R0) over water of `depth` (None: infinitely deep).
+    pub fn new(length: f64, depth: Option<f64>) -> Kernel {
+        Kernel {
+            length,
+            depth,
+            ln_r0: length.ln(),
+            ln_image: depth.map_or(0.0, |h| (2.0 * h).ln()),
+        }
+    }
+
+    /// ln(r/R0) on infinitely deep water (the paper's kernel).
+    pub fn deep(length: f64) -> Kernel {
+        Kernel::new(length, None)
+    }
+
+    /// ln R0.
+    pub fn ln_length(&self) -> f64 {
+        self.ln_r0
+    }
+
+    /// The image of `p` about the bed and ln of the image term's length
+    /// (2h), if there is a bed. Since reflection is an isometry,
+    /// ln|p − q'| = ln|p' − q|: the image term of an element seen from p is
+    /// the element's own integral seen from p'.
+    pub fn image(&self, p: Point) -> Option<(Point, f64)> {
+        self.depth.map(|h| ([p[0], -2.0 * h - p[1]], self.ln_image))
+    }
+
+    /// `(∫ G ds, ∫ ∂G/∂n_q ds)` (m, 1) of element `e` seen from `p`.
+    #[inline]
+    pub fn integrals(&self, p: Point, e: &Element) -> (f64, f64) {
+        let (il, id) = element_integrals(p, e);
+        let mut out = (il - e.length * self.ln_r0, id);
+        if let Some((q, ln_len)) = self.image(p) {
+            let (jl, jd) = element_integrals(q, e);
+            out.0 += jl - e.length * ln_len;
+            out.1 += jd;
+        }
+        out
+    }
+}
+
 /// The double layer `∫ ∂ ln r/∂n_q ds` alone (see [`element_integrals`]).
 #[inline]
 pub fn element_double_layer(p: Point, e: &Element) -> f64 {

@@ -5,17 +5,25 @@
 
 use crate::config::GtildeRule;
 use crate::structure::beam_modes::BeamModes;
+use crate::water::green::Kernel;
 use crate::water::green::{element_integrals, log_weighted_points, Rule};
-use crate::water::mesh::Mesh;
+use crate::water::mesh::{Mesh, Point};
 use faer::Mat;
 
 /// G̃_im = ∫_S ln(r_i/R0) f_m(X) dl over the interface elements (m), for
 /// every collocation point i and floating-beam mode m (D3).
 pub fn gtilde(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: f64) -> Mat<f64> {
+    gtilde_with(mesh, modes, rule, &Kernel::deep(r0))
+}
+
+/// [`gtilde`] with any kernel: over a bed, G̃ gains the image term
+/// ∫_S ln(r'_i/(2h)) f_m dl, the same quadrature seen from the
+/// collocation point's image (smooth: the image is at least 2(h − d)
+/// from the interface).
+pub fn gtilde_with(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, kernel: &Kernel) -> Mat<f64> {
     use rayon::prelude::*;
     let n = mesh.len();
     let nm = modes.len();
-    let ln_r0 = r0.ln();
     let gauss = Rule::gauss(16);
     let singular = Rule::gauss(24);
     let interface: Vec<_> = mesh.elements[mesh.interface.clone()].to_vec();
@@ -46,50 +54,57 @@ pub fn gtilde(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: f64) -> Mat<
                 .collect()
         })
         .collect();
+    // Adds ∫_S ln(r/ℓ) f_m dl seen from p (ln ℓ = `ln_r0`) to `row`.
+    let add_row = |p: Point, ln_r0: f64, row: &mut [f64]| {
+        for (j, e) in interface.iter().enumerate() {
+            let (il, _) = element_integrals(p, e);
+            for m in 0..nm {
+                row[m] += centre[j][m] * il - ln_r0 * integral[j][m];
+            }
+            if rule == GtildeRule::Centre {
+                // D3 "centre": f taken at the centre, ∫ f dX replaced to match.
+                for m in 0..nm {
+                    row[m] += ln_r0 * (integral[j][m] - centre[j][m] * e.length);
+                }
+                continue;
+            }
+            // ∫ ln r (f − f_c): the whole-element rule when p is at least
+            // one element length away, else graded pieces.
+            let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
+            let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
+            let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
+            let h = 0.5 * e.length;
+            let dist = (u.clamp(-h, h) - u).hypot(v);
+            if dist >= e.length {
+                let hh = h;
+                for (q, (&x, &w)) in gauss.nodes.iter().zip(&gauss.weights).enumerate() {
+                    let s = hh * x;
+                    let lnr = 0.5 * ((s - u) * (s - u) + v * v).ln();
+                    let wq = w * hh * lnr;
+                    let t = &table[j][q * nm..(q + 1) * nm];
+                    for m in 0..nm {
+                        row[m] += wq * t[m];
+                    }
+                }
+            } else {
+                let r = if dist == 0.0 { &singular } else { &gauss };
+                log_weighted_points(p, e, r, &mut |s, wq| {
+                    let xq = e.at(s)[0];
+                    for m in 0..nm {
+                        row[m] += wq * (modes.value(m, xq) - centre[j][m]);
+                    }
+                });
+            }
+        }
+    };
     let rows: Vec<Vec<f64>> = (0..n)
         .into_par_iter()
         .map(|i| {
             let p = mesh.elements[i].centre;
             let mut row = vec![0.0; nm];
-            for (j, e) in interface.iter().enumerate() {
-                let (il, _) = element_integrals(p, e);
-                for m in 0..nm {
-                    row[m] += centre[j][m] * il - ln_r0 * integral[j][m];
-                }
-                if rule == GtildeRule::Centre {
-                    // D3 "centre": f taken at the centre, ∫ f dX replaced to match.
-                    for m in 0..nm {
-                        row[m] += ln_r0 * (integral[j][m] - centre[j][m] * e.length);
-                    }
-                    continue;
-                }
-                // ∫ ln r (f − f_c): the whole-element rule when p is at least
-                // one element length away, else graded pieces.
-                let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
-                let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
-                let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
-                let h = 0.5 * e.length;
-                let dist = (u.clamp(-h, h) - u).hypot(v);
-                if dist >= e.length {
-                    let hh = h;
-                    for (q, (&x, &w)) in gauss.nodes.iter().zip(&gauss.weights).enumerate() {
-                        let s = hh * x;
-                        let lnr = 0.5 * ((s - u) * (s - u) + v * v).ln();
-                        let wq = w * hh * lnr;
-                        let t = &table[j][q * nm..(q + 1) * nm];
-                        for m in 0..nm {
-                            row[m] += wq * t[m];
-                        }
-                    }
-                } else {
-                    let r = if dist == 0.0 { &singular } else { &gauss };
-                    log_weighted_points(p, e, r, &mut |s, wq| {
-                        let xq = e.at(s)[0];
-                        for m in 0..nm {
-                            row[m] += wq * (modes.value(m, xq) - centre[j][m]);
-                        }
-                    });
-                }
+            add_row(p, kernel.ln_length(), &mut row);
+            if let Some((q, ln_len)) = kernel.image(p) {
+                add_row(q, ln_len, &mut row);
             }
             row
         })

@@ -29,7 +29,8 @@ use crate::structure::beam_modes::BeamModes;
 use crate::time::scheme::Scheme;
 use crate::water::bem::{Mirror, MirrorLayers};
 use crate::water::fast::{FastError, FastHistory, FastWork};
-use crate::water::gtilde::{gtilde, gtilde_by_products};
+use crate::water::green::Kernel;
+use crate::water::gtilde::{gtilde_by_products, gtilde_with};
 use crate::water::mesh::Mesh;
 use crate::water::zone::ZoneRates;
 use crate::water::{Hydrodynamics, WaterState, WaterWork};
@@ -234,6 +235,7 @@ impl LineWater {
     ) -> Result<LineWater, WaterError> {
         let (gravity, density) = (c.gravity, c.water.density);
         let kernel_length = c.water.log_kernel_length.expect("a resolved configuration");
+        let kernel = Kernel::new(kernel_length, c.water.depth);
         let rule = c.water.gtilde_rule;
         let consistent_start = c.time.initial_state == InitialState::Consistent;
         let nf = mesh.free_per_side;
@@ -245,7 +247,7 @@ impl LineWater {
         let gtilde = if fast && many {
             gtilde_by_products(&mesh, modes, rule, kernel_length)
         } else {
-            gtilde(&mesh, modes, rule, kernel_length)
+            gtilde_with(&mesh, modes, rule, &kernel)
         };
         let cd = Mat::from_fn(modes.len(), mesh.interface.len(), |m, j| {
             let e = &mesh.elements[mesh.interface.start + j];
@@ -265,6 +267,13 @@ impl LineWater {
             }
             e
         });
+        if fast && kernel.depth.is_some() {
+            // plan::resolve refuses this; a configuration built by hand may not be resolved.
+            return Err(FastError::Inapplicable(
+                "it is written for infinitely deep water (water.depth is set)".into(),
+            )
+            .into());
+        }
         if fast {
             let fast = FastHistory::build(
                 &mesh,
@@ -292,7 +301,7 @@ impl LineWater {
                 zone,
             });
         }
-        let layers = MirrorLayers::new(&mesh, kernel_length);
+        let layers = MirrorLayers::with_kernel(&mesh, &kernel);
         let (gt_sym, gt_anti) = mirror.split_columns(&gtilde);
 
         // One symmetry block: M = w4 G + a1 H, EG and C = E G̃; and the

@@ -9,6 +9,7 @@
 //! [`Hydrodynamics`] trait.
 
 pub mod bem;
+pub mod dispersion;
 pub mod fast;
 pub mod green;
 pub mod gtilde;

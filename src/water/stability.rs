@@ -4,6 +4,7 @@
 
 use crate::numerics::linalg::Lu;
 use crate::water::bem::MirrorLayers;
+use crate::water::green::Kernel;
 use crate::water::mesh::Mesh;
 use crate::water::zone::ZoneRates;
 use faer::Mat;
@@ -28,8 +29,19 @@ pub fn free_surface_growth_rate_with(
     r0: f64,
     zone: Option<&ZoneRates>,
 ) -> f64 {
+    free_surface_growth_rate_in(mesh, gravity, &Kernel::deep(r0), zone)
+}
+
+/// [`free_surface_growth_rate_with`] for any kernel (over a bed: with its
+/// image).
+pub fn free_surface_growth_rate_in(
+    mesh: &Mesh,
+    gravity: f64,
+    kernel: &Kernel,
+    zone: Option<&ZoneRates>,
+) -> f64 {
     let nf = mesh.free_per_side;
-    let layers = MirrorLayers::new(mesh, r0);
+    let layers = MirrorLayers::with_kernel(mesh, kernel);
     let block = |single: &Mat<f64>, double: &Mat<f64>| -> f64 {
         let m = single.nrows();
         let a = Mat::from_fn(m, m, |i, j| {

@@ -1,4 +1,5 @@
-//! The steady deflection of an infinite floating beam on deep water under
+//! The steady deflection of an infinite floating beam on deep water (or over
+//! a flat bed, `depth`) under
 //! a point load moving uniformly (the reference of the moving-load case,
 //! docs/validation.md), from its Fourier integral.
 //!
@@ -30,6 +31,9 @@ pub struct FloatingBeam {
     pub density: f64,
     /// g (m/s²).
     pub gravity: f64,
+    /// Water depth h (m); None for infinitely deep water. Over a bed the
+    /// added mass ρ/|k| becomes ρ coth(|k|h)/|k| (D13).
+    pub depth: Option<f64>,
 }
 
 impl FloatingBeam {
@@ -42,7 +46,16 @@ impl FloatingBeam {
     pub fn dispersion(&self, k: f64, u: f64) -> f64 {
         let k = k.abs();
         self.bending_stiffness * k.powi(4) + self.density * self.gravity
-            - u * u * (self.mass * k * k + self.density * k)
+            - u * u * (self.mass * k * k + self.density * self.k_coth(k))
+    }
+
+    /// |k| coth(|k|h), |k| on deep water; 1/h at k = 0 over a bed.
+    fn k_coth(&self, k: f64) -> f64 {
+        match self.depth {
+            None => k,
+            Some(h) if k * h < 1e-8 => 1.0 / h,
+            Some(h) => k / (k * h).tanh(),
+        }
     }
 
     /// The least phase speed of flexural-gravity waves c_min (m/s):
@@ -52,7 +65,7 @@ impl FloatingBeam {
         let c2 = |lk: f64| {
             let k = lk.exp();
             (self.bending_stiffness * k.powi(4) + self.density * self.gravity)
-                / (self.mass * k * k + self.density * k)
+                / (self.mass * k * k + self.density * self.k_coth(k))
         };
         let b = self.beta().ln();
         let (mut best, mut at) = (f64::INFINITY, b);
@@ -135,6 +148,7 @@ mod tests {
             mass: 500.0,
             density: 1000.0,
             gravity: 9.81,
+            depth: None,
         }
     }
 
