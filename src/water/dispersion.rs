@@ -139,9 +139,9 @@ impl FlexuralGravity {
         let best = (0..=n)
             .min_by(|&a, &b| f(xs[a]).total_cmp(&f(xs[b])))
             .expect("points");
-        if best == 0 && self.depth.is_some() {
-            // Still falling at the longest waves: the infimum is k → 0.
-            let c = (self.gravity * self.depth.expect("some")).sqrt();
+        if let (0, Some(h)) = (best, self.depth) {
+            // Lowest at the longest waves scanned: the infimum is k → 0.
+            let c = (self.gravity * h).sqrt();
             return (c.min(f(xs[0])), f64::INFINITY);
         }
         let (mut a, mut b) = (xs[best.saturating_sub(1)], xs[(best + 1).min(n)]);
