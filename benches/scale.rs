@@ -1,7 +1,7 @@
 //! The water operators at scale, side by side in one process (issue #11):
 //! setup, time per step and total of `dense` and `fast` on the same case,
 //! and their ratio; solver only (no output). `cargo bench --bench scale
-//! [-- CASE… [--reps R]]` with CASE among `big`, `8040`, `moving`, `paper`
+//! [-- CASE… [--reps R]]` with CASE among `big`, `8040`, `moving`, `depth`, `paper`
 //! (default: all, `big` first so that its peak memory is its own); each
 //! side-by-side case runs each operator R times (default 2) and keeps the
 //! best, the figure least disturbed by the rest of the machine.
@@ -12,6 +12,10 @@
 //! - 8040: §7.2 with N_f = 4000 per side, 1000 steps.
 //! - moving: examples/moving-load-100m.json (L = 100 m, 200 floating modes,
 //!   N_S = 500, N_f = 1600 per side of 0.5 m, 4000 steps of 10 ms).
+//! - depth: the moving-load case with the fast operator on deep water and
+//!   over a bed at h = 20 m (D13), side by side, and their ratio: what the
+//!   bed's image costs (one more FFT product of Ĥ a step, and S⁻¹D_SF and
+//!   S⁻¹M_SF in place of S⁻¹K_S).
 //! - paper: §7.2 as published (N = 2040, 1000 steps).
 
 use landing_fsi::config::WaterOperator;
@@ -139,6 +143,27 @@ fn main() {
         let c =
             Config::from_json(include_str!("../examples/moving-load-100m.json")).expect("example");
         side_by_side("moving load (examples/moving-load-100m.json)", &c, reps);
+    }
+    if want("depth") {
+        let c =
+            Config::from_json(include_str!("../examples/moving-load-100m.json")).expect("example");
+        let mut bed = c.clone();
+        bed.water.depth = Some(20.0);
+        let n = 2 * c.water.free_surface_elements_per_side + c.water.interface_elements;
+        println!(
+            "depth (examples/moving-load-100m.json, fast): N = {n}, {} steps, best of {reps}",
+            c.steps()
+        );
+        let deep = best(&c, WaterOperator::Fast, reps);
+        row("deep", deep);
+        let over = best(&bed, WaterOperator::Fast, reps);
+        row("h=20m", over);
+        println!(
+            "  ratio bed/deep: setup {:.2}×, per step {:.2}×, total {:.2}×",
+            over.0 / deep.0,
+            over.1 / deep.1,
+            over.2 / deep.2
+        );
     }
     if want("paper") {
         side_by_side(

@@ -4,8 +4,8 @@
 //! floating beam – water model of Jin & Xing (2007), *J. Sound Vib.* 303,
 //! 371–390. Both beams move in their dry free–free modes, the water is a
 //! constant-element boundary-element model with a linear free surface on
-//! infinitely deep water, and everything is stepped with Newmark's scheme (or,
-//! opt-in, generalized-α).
+//! infinitely deep water (or, opt-in, over a flat bed), and everything is
+//! stepped with Newmark's scheme (or, opt-in, generalized-α).
 //!
 //! ```no_run
 //! use landing_fsi::{Config, Model, Simulation, observe::history::History};

@@ -54,7 +54,7 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
     }
     // The operator: `fast` wherever it applies; asked for where it
     // cannot, refused with the reason.
-    let applies = fast_applies(&config, &Mesh::from_config(&config));
+    let applies = crate::water::fast::applicability(&Mesh::from_config(&config));
     let w = &mut config.water;
     match (w.operator, applies) {
         (None, Ok(_)) => w.operator = Some(WaterOperator::Fast),
@@ -139,7 +139,7 @@ pub fn written(config: &Config) -> Config {
 /// (what `landing-fsi check` reports).
 pub fn operator_plan(c: &Config, mesh: &Mesh) -> (WaterOperator, String) {
     let op = c.water.operator.unwrap_or(WaterOperator::Fast);
-    let applies = fast_applies(c, mesh);
+    let applies = crate::water::fast::applicability(mesh);
     let (nf, ns) = (mesh.free_per_side, mesh.len() - 2 * mesh.free_per_side);
     let why = match (op, applies) {
         (WaterOperator::Fast, Ok(why)) => format!(
@@ -156,19 +156,6 @@ pub fn operator_plan(c: &Config, mesh: &Mesh) -> (WaterOperator, String) {
         ),
     };
     (op, why)
-}
-
-/// Whether the fast operator applies to this water: a uniform collinear
-/// free surface ([`crate::water::fast::applicability`]) on infinitely deep
-/// water (over a bed the free surface's double layer no longer vanishes
-/// between its own elements, which the fast operator's algebra uses).
-fn fast_applies(c: &Config, mesh: &Mesh) -> Result<String, String> {
-    if let Some(h) = c.water.depth {
-        return Err(format!(
-            "it is written for infinitely deep water, and water.depth = {h} m"
-        ));
-    }
-    crate::water::fast::applicability(mesh)
 }
 
 /// The rules that need the physics, checked once every field is sound on

@@ -208,8 +208,7 @@ fn the_energy_balance_closes_over_a_bed() {
     assert!(order >= 1.8, "order {order}");
     assert!(bed1 < 1.5 * deep1, "{bed1} vs deep {deep1}");
 }
-/// The rules: the bed must lie below the beam's bottom, and the fast
-/// operator (deep water only) is refused over it by name.
+/// The rules: the bed must lie below the beam's bottom, named by field.
 #[test]
 fn depth_rules_name_the_field() {
     let mut c = landing_fsi::plan::paper();
@@ -224,12 +223,105 @@ fn depth_rules_name_the_field() {
         .to_string();
     assert!(e.contains("water.depth"), "{e}");
     c.water.depth = Some(2.0);
-    c.water.operator = Some(WaterOperator::Fast);
-    let e = landing_fsi::plan::resolve(c.clone())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("water.operator") && e.contains("deep"), "{e}");
-    c.water.operator = None;
-    let r = landing_fsi::plan::resolve(c).expect("dense over a bed");
-    assert_eq!(r.water.operator, Some(WaterOperator::Dense));
+    let r = landing_fsi::plan::resolve(c).expect("a bed under the paper's case");
+    assert_eq!(r.water.operator, Some(WaterOperator::Fast));
+}
+
+/// Both operators over a bed give the same run: every series within 1e-9
+/// of its peak (the bound docs/validation.md holds them to on deep water),
+/// with Newmark and generalized-α, the consistent start and the paper's,
+/// with and without the absorbing zone, at h = 2 m and 0.5 m (kh of the
+/// run's waves from about 0.1 to 10).
+#[test]
+fn the_fast_operator_over_a_bed_is_the_dense_one() {
+    type Edit = Box<dyn Fn(&mut Config)>;
+    let cases: Vec<(&str, Edit)> = vec![
+        ("newmark", Box::new(|_| {})),
+        (
+            "generalized-alpha",
+            Box::new(|c: &mut Config| {
+                c.time.scheme = landing_fsi::config::SchemeName::GeneralizedAlpha;
+                c.time.newmark_alpha = None;
+                c.time.newmark_delta = None;
+            }),
+        ),
+        (
+            "paper start",
+            Box::new(|c: &mut Config| {
+                c.time.initial_state = landing_fsi::config::InitialState::Paper
+            }),
+        ),
+        (
+            // N_S × modes ≥ 4096: the fast path sums G̃'s direct term as
+            // matrix products and adds the image row by row.
+            "G̃ by products",
+            Box::new(|c: &mut Config| {
+                c.water.interface_elements = 100;
+                c.floating_beam.modes = 50;
+            }),
+        ),
+        (
+            "zone",
+            Box::new(|c: &mut Config| {
+                c.water.absorbing_zone = Some(landing_fsi::config::AbsorbingZone {
+                    length: 10.0,
+                    strength: None,
+                    form: None,
+                    ramp: None,
+                })
+            }),
+        ),
+    ];
+    for h in [2.0, 0.5] {
+        for (name, edit) in &cases {
+            let mut c = small_dense();
+            c.water.depth = Some(h);
+            edit(&mut c);
+            let dense = series(&c);
+            c.water.operator = Some(WaterOperator::Fast);
+            let fast = series(&c);
+            for (i, what) in ["W centres", "p_d", "landing w", "Q", "F_d, F_i, W(0)"]
+                .iter()
+                .enumerate()
+            {
+                let r = worst(&dense[i], &fast[i]);
+                println!("h = {h}, {name}, {what}: fast − dense {r:.2e} of the peak");
+                assert!(r < 1e-9, "h = {h}, {name}, {what}: {r:e}");
+            }
+        }
+    }
+}
+
+/// `check` over a bed: it reports √(gh) and the deck's least phase speed
+/// over that depth, and warns when the touchdown speed comes within 10 %
+/// of either, naming touchdown.vx and water.depth; on deep water it says
+/// nothing of depth.
+#[test]
+fn check_reports_the_critical_speeds_of_the_depth() {
+    use landing_fsi::tools::check::{warnings, CheckReport};
+    let deep = landing_fsi::plan::paper();
+    assert!(CheckReport::new(&deep).depth.is_none());
+    let v = deep.touchdown.vx.abs();
+    let g = deep.gravity;
+    // √(gh) = 1.05 v: within 10 %.
+    let mut c = deep.clone();
+    c.water.depth = Some((1.05 * v).powi(2) / g);
+    let c = landing_fsi::plan::resolve(c).expect("valid");
+    let report = CheckReport::new(&c);
+    let d = report.depth.as_ref().expect("a depth report");
+    assert!((d.shallow_water_speed / (1.05 * v) - 1.0).abs() < 1e-12);
+    assert!(d.minimum_phase_speed < d.shallow_water_speed);
+    let w = warnings(&c);
+    let near = w
+        .iter()
+        .find(|w| w.kind == "near_shallow_water_speed")
+        .expect("warned");
+    assert!(near.fields.contains(&"water.depth") && near.fields.contains(&"touchdown.vx"));
+    assert!(report.to_string().contains("√(gh)"), "{report}");
+    // Twice as deep: √(gh) is 1.48 v, no warning of it.
+    let mut far = c.clone();
+    far.water.depth = Some(2.0 * c.water.depth.unwrap());
+    assert!(warnings(&far)
+        .iter()
+        .all(|w| w.kind != "near_shallow_water_speed"));
 }

@@ -171,6 +171,48 @@ fn moving_load_on_a_soft_beam_matches_the_steady_solution() {
     assert!((without / steady - 1.0).abs() > 0.01);
 }
 
+/// The same soft-beam moving load over a flat bed (D13), started settled
+/// (no dropped weight, so only the start of the motion radiates): W under
+/// the load at 40 s is the steady solution over that depth
+/// (src/water/steady.rs with coth(kh)) to 0.5 % at h = 10, 3, 1 and 0.6 m
+/// (√(gh) = 9.9 … 2.4 m/s against the load's 1 m/s; kh of the beam's 42 m
+/// waves 1.5 … 0.09; the case's draft is 0.5 m, so 0.6 m is as shallow as
+/// the rules allow), where the steady solution is 0.3 … 15 % deeper than
+/// on deep water: the run follows the depth, not deep water.
+#[test]
+fn moving_load_over_a_bed_matches_the_steady_solution() {
+    let make = |depth: Option<f64>| {
+        let mut c = case(60, 200, 1200, Some(500.0), 1.0, 40.0);
+        c.floating_beam.bending_stiffness = 5e6;
+        c.touchdown.settled = true;
+        c.water.depth = depth;
+        c
+    };
+    let under = |c: &Config| {
+        let (_, h) = common::run(c);
+        let last = h.rows.last().expect("rows");
+        assert!((last[0] - 40.0).abs() < 1e-9 && last[1].abs() < 1e-9);
+        last[2] * c.floating_beam.draft
+    };
+    let (steady_deep, _) = under_the_load(&make(None));
+    for h in [10.0, 3.0, 1.0, 0.6] {
+        let c = make(Some(h));
+        let (steady, _) = under_the_load(&c);
+        let w = under(&c);
+        let err = w / steady - 1.0;
+        println!(
+            "h = {h} m: W(0, 40 s) {w:.5e}, steady {steady:.5e} ({:+.3} %); deep steady {steady_deep:.5e} ({:+.2} % deeper over the bed)",
+            100.0 * err,
+            100.0 * (steady / steady_deep - 1.0)
+        );
+        assert!(err.abs() < 5e-3, "h = {h}: {err}");
+        assert!(
+            steady < steady_deep,
+            "the steady solution deepens over a bed"
+        );
+    }
+}
+
 fn mid_history(c: &Config) -> Vec<f64> {
     let (_, h) = common::run(c);
     h.rows

@@ -279,9 +279,13 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
                 kind: "elements_per_wave",
                 fields: vec!["water.interface_elements", "water.free_surface_element_length"],
                 message: format!(
-                    "elements up to {} m against the {} m wave the aircraft excites (phase speed = touchdown speed {v0} m/s, λ = 2π V²/g): {:.2} elements per wavelength, fewer than {ELEMENTS_PER_WAVE}; its waves are not resolved",
+                    "elements up to {} m against the {} m wave the aircraft excites (phase speed = touchdown speed {v0} m/s, {}): {:.2} elements per wavelength, fewer than {ELEMENTS_PER_WAVE}; its waves are not resolved",
                     fmt_len(longest),
                     fmt_len(wave),
+                    match depth {
+                        None => "λ = 2π V²/g".to_string(),
+                        Some(h) => format!("V² = (g/k) tanh kh over water.depth = {h} m"),
+                    },
                     wave / longest
                 ),
             });
@@ -312,8 +316,12 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
                 kind: "radiated_wave",
                 fields: vec!["water.free_surface_element_length", "water.free_surface_elements_per_side"],
                 message: format!(
-                    "free-surface elements ({} m) are longer than 1/{ELEMENTS_PER_WAVE} of the deep-water waves λ = g/(2π f²) the structure radiates at its own frequencies: {}; waves radiated at such a frequency are not carried by the discrete free surface, so their energy is misrepresented (held near the beam or lost instead of travelling away); to resolve the shortest take water.free_surface_element_length ≤ {} m, and water.free_surface_elements_per_side ≥ {} to keep the free surface's extent of {} m",
+                    "free-surface elements ({} m) are longer than 1/{ELEMENTS_PER_WAVE} of the {} the structure radiates at its own frequencies: {}; waves radiated at such a frequency are not carried by the discrete free surface, so their energy is misrepresented (held near the beam or lost instead of travelling away); to resolve the shortest take water.free_surface_element_length ≤ {} m, and water.free_surface_elements_per_side ≥ {} to keep the free surface's extent of {} m",
                     fmt_len(free),
+                    match c.water.depth {
+                        None => "deep-water waves λ = g/(2π f²)".to_string(),
+                        Some(h) => format!("waves (ω² = g k tanh kh over water.depth = {h} m)"),
+                    },
                     named.join(", "),
                     sig(limit, 4),
                     (extent / limit).ceil(),

@@ -35,10 +35,13 @@
 //! the fast operator with the absorbing zone).
 
 use crate::numerics::linalg::{matvec, matvec_add, product, Compressed, Lu};
-use crate::numerics::toeplitz::{hankel_cross, Complex, Scratch, ToeplitzInverse};
+use crate::numerics::toeplitz::{hankel_cross, Complex, Scratch};
 use crate::time::scheme::Scheme;
 use crate::water::bem::Mirror;
-use crate::water::green::{element_double_layer, element_integrals};
+use crate::water::fast_bed::{ImageDoubleLayer, ImageKernels, ImageWork};
+pub use crate::water::fast_surface::FastError;
+use crate::water::fast_surface::{SurfaceInverse, ZoneCorrection};
+use crate::water::green::Kernel;
 use crate::water::mesh::{ElementKind, Mesh};
 use faer::Mat;
 use rayon::prelude::*;
@@ -95,22 +98,6 @@ pub fn applicability(mesh: &Mesh) -> Result<String, String> {
     ))
 }
 
-/// Why the fast operator could not be built.
-#[derive(Debug, Clone, thiserror::Error)]
-pub enum FastError {
-    /// The mesh is not a uniform collinear free surface.
-    #[error("the fast water operator does not apply: {0}")]
-    Inapplicable(String),
-    /// A structured or small matrix is singular or the inverse inaccurate.
-    #[error("the fast water operator cannot invert {what}: {why}")]
-    Singular {
-        /// Which matrix.
-        what: &'static str,
-        /// Why.
-        why: String,
-    },
-}
-
 /// `∫ ln(r/R0) ds` (m) over an element of length ℓ on the line of its
 /// collocation point, at distance d between their centres (d = 0: itself):
 /// with a = d − ℓ/2 and b = d + ℓ/2, `b ln b − a ln a − ℓ` written as
@@ -135,21 +122,20 @@ pub fn collinear_single(d: f64, len: f64, ln_r0: f64) -> f64 {
 /// symmetric block only, which is one row and column larger there.
 fn split_layers(
     mesh: &Mesh,
-    r0: f64,
+    kernel: &Kernel,
     rows: std::ops::Range<usize>,
     cols: std::ops::Range<usize>,
     single: bool,
 ) -> [(Mat<f64>, Mat<f64>); 2] {
     let n = mesh.len();
-    let ln_r0 = r0.ln();
     let els = &mesh.elements;
     let entry = |i: usize, j: usize| {
         let diag = if i == j { PI } else { 0.0 };
         if single {
-            let (il, id) = element_integrals(els[i].centre, &els[j]);
-            (il - els[j].length * ln_r0, id - diag)
+            let (il, id) = kernel.integrals(els[i].centre, &els[j]);
+            (il, id - diag)
         } else {
-            (0.0, element_double_layer(els[i].centre, &els[j]) - diag)
+            (0.0, kernel.double_layer(els[i].centre, &els[j]) - diag)
         }
     };
     let middle = |k: usize| 2 * k + 1 == n;
@@ -186,200 +172,6 @@ fn split_layers(
     ]
 }
 
-/// (T + s c U Vᵀ)⁻¹ for both signs s, T symmetric Toeplitz (Woodbury).
-struct SurfaceInverse {
-    nf: usize,
-    tinv: ToeplitzInverse,
-    /// V (N_f × r).
-    v: Mat<f64>,
-    /// T⁻¹ U.
-    y: Mat<f64>,
-    /// (I + s c Vᵀ T⁻¹ U)⁻¹ s c for s = +1, −1.
-    r: [Mat<f64>; 2],
-}
-
-impl SurfaceInverse {
-    fn new(
-        t: &[f64],
-        u: &Mat<f64>,
-        v: &Mat<f64>,
-        scale: f64,
-        what: &'static str,
-    ) -> Result<SurfaceInverse, FastError> {
-        let nf = t.len();
-        let tinv = ToeplitzInverse::new(t).map_err(|e| FastError::Singular {
-            what,
-            why: e.to_string(),
-        })?;
-        let rank = u.ncols();
-        let mut s = tinv.scratch();
-        let y = toeplitz_solve_columns(&tinv, u, &mut s);
-        let vty = product(v.transpose(), y.as_ref());
-        let mut r = [Mat::zeros(rank, rank), Mat::zeros(rank, rank)];
-        for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
-            let sc = sign * scale;
-            let cap = Mat::from_fn(rank, rank, |i, j| {
-                (if i == j { 1.0 } else { 0.0 }) + sc * vty[(i, j)]
-            });
-            let rhs = Mat::from_fn(rank, rank, |i, j| if i == j { sc } else { 0.0 });
-            let lu = Lu::new(cap).ok_or(FastError::Singular {
-                what,
-                why: "the Woodbury capacitance matrix is singular".into(),
-            })?;
-            r[k] = lu.solve(rhs.as_ref());
-        }
-        Ok(SurfaceInverse {
-            nf,
-            tinv,
-            v: v.clone(),
-            y,
-            r,
-        })
-    }
-
-    /// A_s⁻¹ B for the symmetric (k = 0) and antisymmetric (k = 1) blocks.
-    fn solve_columns(&self, b: [&Mat<f64>; 2]) -> [Mat<f64>; 2] {
-        let nf = self.nf;
-        let mut s = self.tinv.scratch();
-        let k = b[0].ncols().max(b[1].ncols());
-        let mut z = [Mat::zeros(nf, b[0].ncols()), Mat::zeros(nf, b[1].ncols())];
-        let mut packed = vec![Complex::default(); nf];
-        let mut out = vec![Complex::default(); nf];
-        for j in 0..k {
-            for (i, p) in packed.iter_mut().enumerate() {
-                p.re = if j < b[0].ncols() { b[0][(i, j)] } else { 0.0 };
-                p.im = if j < b[1].ncols() { b[1][(i, j)] } else { 0.0 };
-            }
-            self.tinv.apply(&packed, &mut out, &mut s);
-            for (i, o) in out.iter().enumerate() {
-                if j < b[0].ncols() {
-                    z[0][(i, j)] = o.re;
-                }
-                if j < b[1].ncols() {
-                    z[1][(i, j)] = o.im;
-                }
-            }
-        }
-        let mut res = [Mat::zeros(0, 0), Mat::zeros(0, 0)];
-        for k in 0..2 {
-            let qz = product(self.v.transpose(), z[k].as_ref());
-            let c = product(self.r[k].as_ref(), qz.as_ref());
-            let yc = product(self.y.as_ref(), c.as_ref());
-            res[k] = Mat::from_fn(nf, z[k].ncols(), |i, j| z[k][(i, j)] - yc[(i, j)]);
-        }
-        res
-    }
-}
-
-fn toeplitz_solve_columns(tinv: &ToeplitzInverse, b: &Mat<f64>, s: &mut Scratch) -> Mat<f64> {
-    let n = b.nrows();
-    let mut z = Mat::zeros(n, b.ncols());
-    let mut packed = vec![Complex::default(); n];
-    let mut out = vec![Complex::default(); n];
-    let mut j = 0;
-    while j < b.ncols() {
-        let two = j + 1 < b.ncols();
-        for (i, p) in packed.iter_mut().enumerate() {
-            p.re = b[(i, j)];
-            p.im = if two { b[(i, j + 1)] } else { 0.0 };
-        }
-        tinv.apply(&packed, &mut out, s);
-        for (i, o) in out.iter().enumerate() {
-            z[(i, j)] = o.re;
-            if two {
-                z[(i, j + 1)] = o.im;
-            }
-        }
-        j += 2;
-    }
-    z
-}
-
-/// The absorbing zone's correction of A⁻¹ (D12): with the zone, column j
-/// of the free-surface block is scaled by a4 + e_j instead of a4, so
-/// `A_z = A + B Sᵀ`, S the zone's unit columns and B = G_FF[:, Z] diag(e)
-/// (n_z = |Z| columns; the Toeplitz structure is broken only there). With
-/// G_FF = (A + πa1 I)/a4, `A⁻¹B = (S + πa1 A⁻¹S) diag(e)/a4` needs only A⁻¹
-/// on the zone's unit vectors, and Woodbury gives
-/// `A_z⁻¹ x = A⁻¹x − W (A⁻¹x)[Z]`, W = A⁻¹B (I + (A⁻¹B)[Z, :])⁻¹:
-/// one N_f × n_z product per block a step on top of the fast solve.
-struct ZoneCorrection {
-    /// The zone's columns (left half, from the far end).
-    idx: Vec<usize>,
-    /// 1/(a4 + e_j) on every free-surface column.
-    dinv: Vec<f64>,
-    /// A⁻¹ S per block (N_f × n_z).
-    q: [Mat<f64>; 2],
-    /// W per block (N_f × n_z).
-    w: [Mat<f64>; 2],
-}
-
-impl ZoneCorrection {
-    fn new(
-        surface: &SurfaceInverse,
-        idx: &[usize],
-        extra: &[f64],
-        a1: f64,
-        a4: f64,
-    ) -> Result<ZoneCorrection, FastError> {
-        let nf = surface.nf;
-        let nz = idx.len();
-        let unit = Mat::from_fn(nf, nz, |i, j| if i == idx[j] { 1.0 } else { 0.0 });
-        let q = surface.solve_columns([&unit, &unit]);
-        let mut w = [Mat::zeros(0, 0), Mat::zeros(0, 0)];
-        for k in 0..2 {
-            let y = Mat::from_fn(nf, nz, |i, j| {
-                (unit[(i, j)] + PI * a1 * q[k][(i, j)]) * extra[j] / a4
-            });
-            // W = Y (I + Y[Z, :])⁻¹, i.e. (I + Y[Z, :])ᵀ Wᵀ = Yᵀ.
-            let cap_t = Mat::from_fn(nz, nz, |i, j| {
-                (if i == j { 1.0 } else { 0.0 }) + y[(idx[j], i)]
-            });
-            let lu = Lu::new(cap_t).ok_or(FastError::Singular {
-                what: "the absorbing zone's Woodbury capacitance matrix",
-                why: "a zero pivot".into(),
-            })?;
-            let wt = lu.solve(y.transpose().to_owned().as_ref());
-            w[k] = wt.transpose().to_owned();
-        }
-        let mut dinv = vec![1.0 / a4; nf];
-        for (&i, &e) in idx.iter().zip(extra) {
-            dinv[i] = 1.0 / (a4 + e);
-        }
-        Ok(ZoneCorrection {
-            idx: idx.to_vec(),
-            dinv,
-            q,
-            w,
-        })
-    }
-
-    /// `z ← A_z⁻¹ B` from z = A⁻¹ B, per block.
-    fn correct_columns(&self, z: &mut [Mat<f64>; 2]) {
-        for (zk, wk) in z.iter_mut().zip(&self.w) {
-            let zz = Mat::from_fn(self.idx.len(), zk.ncols(), |i, j| zk[(self.idx[i], j)]);
-            let corr = product(wk.as_ref(), zz.as_ref());
-            for j in 0..zk.ncols() {
-                for i in 0..zk.nrows() {
-                    zk[(i, j)] -= corr[(i, j)];
-                }
-            }
-        }
-    }
-
-    /// `x ← x A_z⁻¹` from x = X A⁻¹ (rows), block k: X A_z⁻¹ = X A⁻¹ −
-    /// (X W)(A⁻¹S)ᵀ, A symmetric.
-    fn correct_rows(&self, k: usize, m: &Mat<f64>, xa: &mut Mat<f64>) {
-        let mw = product(m.as_ref(), self.w[k].as_ref());
-        let corr = product(mw.as_ref(), self.q[k].transpose());
-        for j in 0..xa.ncols() {
-            for i in 0..xa.nrows() {
-                xa[(i, j)] -= corr[(i, j)];
-            }
-        }
-    }
-}
-
 /// Singular values of S⁻¹K_S and P below this fraction of the largest are
 /// dropped. Their entries are computed to about 1e-13 of it: the spectra
 /// of their bands far from the structure fall to a flat floor there (the
@@ -406,6 +198,14 @@ pub struct FastHistory {
     /// Numerical rank r of the far-side (Hankel) coupling.
     pub hankel_rank: usize,
     zone: Option<ZoneCorrection>,
+    bed: Option<Bed>,
+}
+
+/// What a bed adds (fast_bed.rs): Ĥ by the FFT, and per block S⁻¹D_SF and
+/// S⁻¹M_SF in place of their deep-water combination S⁻¹K_S.
+struct Bed {
+    double: ImageDoubleLayer,
+    blocks: [[Compressed; 2]; 2],
 }
 
 impl FastHistory {
@@ -442,16 +242,18 @@ pub struct FastWork {
     /// w' = D⁻¹ w per block and u[Z] (zone only).
     wz: [Vec<f64>; 2],
     cz: Vec<f64>,
+    /// Over a bed: Ĥ's scratch, w̃ per block, and room for the couplings.
+    bed: Option<(ImageWork, [Vec<f64>; 2], Vec<f64>)>,
 }
 
 impl FastHistory {
-    /// Build for `mesh` with kernel length `r0` (m), gravity (m/s²), the
+    /// Build for `mesh` with `kernel` (its length R0 and any bed), gravity (m/s²), the
     /// time scheme, G̃ (N × M_f), whether the consistent start's
     /// added-mass map is wanted and the absorbing zone's columns with their
     /// extra scale e_j (column j of G scaled by w4 + e_j, D12).
     pub fn build(
         mesh: &Mesh,
-        r0: f64,
+        kernel: &Kernel,
         gravity: f64,
         scheme: &Scheme,
         gtilde: &Mat<f64>,
@@ -470,34 +272,74 @@ impl FastHistory {
 
         // The free-surface kernels of one side: T (Toeplitz), K (Hankel),
         // from the collinear closed form in a form free of cancellation.
-        let ln_r0 = r0.ln();
+        let ln_r0 = kernel.ln_length();
         let els = &mesh.elements;
         let len = els[0].length;
-        let t_l: Vec<f64> = (0..nf)
+        let mut t_l: Vec<f64> = (0..nf)
             .map(|k| collinear_single(k as f64 * len, len, ln_r0))
             .collect();
-        let h_l: Vec<f64> = (0..2 * nf - 1)
+        let mut h_l: Vec<f64> = (0..2 * nf - 1)
             .map(|m| {
                 let i = m.min(nf - 1);
                 let d = els[n - 1 - (m - i)].centre[0] - els[i].centre[0];
                 collinear_single(d, len, ln_r0)
             })
             .collect();
-        let (us, vs) = hankel_cross(&h_l, nf, 1e-15, nf.min(200));
-        let rank = us.len();
-        let u = Mat::from_fn(nf, rank, |i, j| us[j][i]);
-        let v = Mat::from_fn(nf, rank, |i, j| vs[j][i]);
+        // Over a bed: the image terms, both layers (fast_bed.rs).
+        let image = ImageKernels::new(mesh, kernel);
+        if let Some(im) = &image {
+            t_l.iter_mut().zip(&im.t_single).for_each(|(t, x)| *t += x);
+            h_l.iter_mut().zip(&im.h_single).for_each(|(h, x)| *h += x);
+        }
+        let cross = |h: &[f64]| {
+            let (us, vs) = hankel_cross(h, nf, 1e-15, nf.min(200));
+            let rank = us.len();
+            (
+                Mat::from_fn(nf, rank, |i, j| us[j][i]),
+                Mat::from_fn(nf, rank, |i, j| vs[j][i]),
+            )
+        };
+        // K of the single layer (G's free-surface block), and of A.
+        let (u, v) = cross(&h_l);
+        let (u_a, v_a) = match &image {
+            None => (u.clone(), v.clone()),
+            Some(im) => {
+                let h_a: Vec<f64> = (h_l.iter().zip(&im.h_double))
+                    .map(|(l, d)| l + g * a1 / a4 * d)
+                    .collect();
+                cross(&h_a)
+            }
+        };
+        let rank = u_a.ncols();
 
-        // A = (a4/g)(T ± K) − π a1 I.
+        // A = (a4/g)(T ± K) − π a1 I; over a bed + a1 (T_H ± K_H).
         let t_m: Vec<f64> = t_l
             .iter()
             .enumerate()
-            .map(|(k, &t)| a4 / g * t - if k == 0 { PI * a1 } else { 0.0 })
+            .map(|(k, &t)| {
+                let bed = image.as_ref().map_or(0.0, |im| a1 * im.t_double[k]);
+                match &image {
+                    None => a4 / g * t - if k == 0 { PI * a1 } else { 0.0 },
+                    Some(_) => a4 / g * t + bed - if k == 0 { PI * a1 } else { 0.0 },
+                }
+            })
             .collect();
-        let surface = SurfaceInverse::new(&t_m, &u, &v, a4 / g, "a4 G + a1 H on the free surface")?;
+        let surface =
+            SurfaceInverse::new(&t_m, &u_a, &v_a, a4 / g, "a4 G + a1 H on the free surface")?;
+        let image_double = image.as_ref().map(ImageDoubleLayer::new);
         let zone = match zone {
             Some((idx, extra)) if !idx.is_empty() => {
-                Some(ZoneCorrection::new(&surface, idx, &extra, a1, a4)?)
+                // Over a bed the zone's columns of H_FF carry Ĥ too.
+                let hhat = image.as_ref().map(|im| {
+                    let col = |sign: f64| {
+                        Mat::from_fn(nf, idx.len(), |i, j| {
+                            let c = idx[j];
+                            im.t_double[i.abs_diff(c)] + sign * im.h_double[i + c]
+                        })
+                    };
+                    [col(1.0), col(-1.0)]
+                });
+                Some(ZoneCorrection::new(&surface, idx, &extra, a1, a4, hhat)?)
             }
             _ => None,
         };
@@ -518,14 +360,14 @@ impl FastHistory {
         // symmetric block's size; the antisymmetric block drops the middle
         // element where there is one).
         let nb = sizes[0];
-        let (l_sf, d_sf): (Vec<_>, Vec<_>) = split_layers(mesh, r0, nf..nb, 0..nf, true)
+        let (l_sf, d_sf): (Vec<_>, Vec<_>) = split_layers(mesh, kernel, nf..nb, 0..nf, true)
             .into_iter()
             .unzip();
-        let d_fs: Vec<_> = split_layers(mesh, r0, 0..nf, nf..nb, false)
+        let d_fs: Vec<_> = split_layers(mesh, kernel, 0..nf, nf..nb, false)
             .into_iter()
             .map(|(_, d)| d)
             .collect();
-        let d_ss: Vec<_> = split_layers(mesh, r0, nf..nb, nf..nb, false)
+        let d_ss: Vec<_> = split_layers(mesh, kernel, nf..nb, nf..nb, false)
             .into_iter()
             .map(|(_, d)| d)
             .collect();
@@ -551,6 +393,7 @@ impl FastHistory {
         let w_t = surface.solve_columns([&m_sf_t[0], &m_sf_t[1]]);
         let mut schur = Vec::new();
         let mut blocks = Vec::new();
+        let mut bed_blocks = Vec::new();
         for k in 0..2 {
             let ns = d_ss[k].nrows();
             let mp = product(m_sf[k].as_ref(), p[k].as_ref());
@@ -571,6 +414,13 @@ impl FastHistory {
                 }),
             };
             let ks = lu.solve(kmat.as_ref());
+            if image.is_some() {
+                // Over a bed: y_S = −a1 (S⁻¹D_SF w̃ − S⁻¹M_SF u), u = A⁻¹ H_FF w̃.
+                bed_blocks.push([
+                    Compressed::new(lu.solve(d_sf[k].as_ref()), COUPLING_RANK_TOL),
+                    Compressed::new(lu.solve(m_sf[k].as_ref()), COUPLING_RANK_TOL),
+                ]);
+            }
             schur.push(lu);
             blocks.push((ks, p[k].clone()));
         }
@@ -658,6 +508,13 @@ impl FastHistory {
                 blocks: [b0, b1],
                 hankel_rank: rank,
                 zone,
+                bed: image_double.map(|double| {
+                    let mut b = bed_blocks.into_iter();
+                    Bed {
+                        double,
+                        blocks: [b.next().expect("sym"), b.next().expect("anti")],
+                    }
+                }),
             },
             c,
             added_mass_map,
@@ -690,6 +547,22 @@ impl FastHistory {
                 None => [Vec::new(), Vec::new()],
             },
             cz: vec![0.0; self.zone.as_ref().map_or(0, |z| z.idx.len())],
+            bed: self.bed.as_ref().map(|b| {
+                (
+                    b.double.work(),
+                    [vec![0.0; nf], vec![0.0; nf]],
+                    vec![
+                        0.0;
+                        b.blocks
+                            .iter()
+                            .flatten()
+                            .map(|c| c.inner())
+                            .max()
+                            .unwrap_or(0)
+                            .max(nf)
+                    ],
+                )
+            }),
         }
     }
 
@@ -703,6 +576,9 @@ impl FastHistory {
         y_anti: &mut [f64],
         work: &mut FastWork,
     ) {
+        if let Some(bed) = &self.bed {
+            return self.respond_bed(bed, w_sym, w_anti, y_sym, y_anti, work);
+        }
         if let Some(zc) = &self.zone {
             return self.respond_zone(zc, w_sym, w_anti, y_sym, y_anti, work);
         }
@@ -749,6 +625,59 @@ impl FastHistory {
             matvec(&mut work.qz[k], sf.v.transpose(), u);
             matvec(&mut work.c[k], sf.r[k].as_ref(), &work.qz[k]);
             matvec_add(u, sf.y.as_ref(), &work.c[k], -1.0);
+        }
+    }
+
+    /// [`FastHistory::respond`] over a bed, with or without the zone. With
+    /// w̃ = D⁻¹ w (D = a4, or a4 + e_j on the zone's columns) the step is
+    /// y = w̃ − a1 M⁻¹ H[:, F] w̃, and by the Schur complement
+    /// u = A_z⁻¹ H_FF w̃ (H_FF = −πI + Ĥ), y_S = −a1 (S⁻¹D_SF w̃ − S⁻¹M_SF u),
+    /// y_F = w̃ − a1 u − P y_S. On deep water Ĥ = 0 and this is
+    /// [`FastHistory::respond`]'s algebra with A⁻¹ folded into K_S.
+    fn respond_bed(
+        &self,
+        bed: &Bed,
+        w_sym: &[f64],
+        w_anti: &[f64],
+        y_sym: &mut [f64],
+        y_anti: &mut [f64],
+        work: &mut FastWork,
+    ) {
+        let nf = self.nf;
+        {
+            let (image_work, wt, _) = work.bed.as_mut().expect("a bed's scratch");
+            for i in 0..nf {
+                let d = self.zone.as_ref().map_or(1.0 / self.a4, |z| z.dinv[i]);
+                wt[0][i] = w_sym[i] * d;
+                wt[1][i] = w_anti[i] * d;
+            }
+            for (i, p) in work.packed.iter_mut().enumerate() {
+                *p = Complex {
+                    re: wt[0][i],
+                    im: wt[1][i],
+                };
+            }
+            bed.double.apply(&mut work.packed, image_work);
+        }
+        self.surface_solve(work);
+        let (_, wt, tmp) = work.bed.as_mut().expect("a bed's scratch");
+        let ys = [y_sym, y_anti];
+        for (k, y) in ys.into_iter().enumerate() {
+            let u = &mut work.u[k];
+            if let Some(zc) = &self.zone {
+                for (c, &i) in work.cz.iter_mut().zip(&zc.idx) {
+                    *c = u[i];
+                }
+                matvec_add(u, zc.w[k].as_ref(), &work.cz, -1.0);
+            }
+            let [kd, km] = &bed.blocks[k];
+            let (yf, yst) = y.split_at_mut(nf);
+            kd.apply(yst, &wt[k], tmp, -self.a1, false);
+            km.apply(yst, u, tmp, self.a1, true);
+            for i in 0..nf {
+                yf[i] = wt[k][i] - self.a1 * u[i];
+            }
+            self.blocks[k].p.apply(yf, yst, tmp, -1.0, true);
         }
     }
 
@@ -800,6 +729,7 @@ impl FastHistory {
 mod tests {
     use super::*;
     use crate::config::WettedSurface;
+    use crate::water::green::element_integrals;
 
     #[test]
     fn applies_to_the_landing_mesh_and_names_what_breaks_it() {

@@ -123,6 +123,18 @@ impl Kernel {
     }
 }
 
+impl Kernel {
+    /// `∫ ∂G/∂n_q ds` of element `e` seen from `p` alone.
+    #[inline]
+    pub fn double_layer(&self, p: Point, e: &Element) -> f64 {
+        let d = element_double_layer(p, e);
+        match self.image(p) {
+            Some((q, _)) => d + element_double_layer(q, e),
+            None => d,
+        }
+    }
+}
+
 /// The double layer `∫ ∂ ln r/∂n_q ds` alone (see [`element_integrals`]).
 #[inline]
 pub fn element_double_layer(p: Point, e: &Element) -> f64 {

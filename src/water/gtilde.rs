@@ -21,6 +21,23 @@ pub fn gtilde(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: f64) -> Mat<
 /// collocation point's image (smooth: the image is at least 2(h − d)
 /// from the interface).
 pub fn gtilde_with(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, kernel: &Kernel) -> Mat<f64> {
+    gtilde_parts(mesh, modes, rule, kernel, true)
+}
+
+/// The bed's image term of G̃ alone, ∫_S ln(r'_i/(2h)) f_m dl (zero on deep
+/// water): added to [`gtilde_by_products`]'s direct term where that is used.
+pub fn gtilde_image(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, kernel: &Kernel) -> Mat<f64> {
+    gtilde_parts(mesh, modes, rule, kernel, false)
+}
+
+/// G̃'s rows: the direct term if `direct`, and the image term of a bed.
+fn gtilde_parts(
+    mesh: &Mesh,
+    modes: &BeamModes,
+    rule: GtildeRule,
+    kernel: &Kernel,
+    direct: bool,
+) -> Mat<f64> {
     use rayon::prelude::*;
     let n = mesh.len();
     let nm = modes.len();
@@ -102,7 +119,9 @@ pub fn gtilde_with(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, kernel: &Ke
         .map(|i| {
             let p = mesh.elements[i].centre;
             let mut row = vec![0.0; nm];
-            add_row(p, kernel.ln_length(), &mut row);
+            if direct {
+                add_row(p, kernel.ln_length(), &mut row);
+            }
             if let Some((q, ln_len)) = kernel.image(p) {
                 add_row(q, ln_len, &mut row);
             }

@@ -30,7 +30,7 @@ use crate::time::scheme::Scheme;
 use crate::water::bem::{Mirror, MirrorLayers};
 use crate::water::fast::{FastError, FastHistory, FastWork};
 use crate::water::green::Kernel;
-use crate::water::gtilde::{gtilde_by_products, gtilde_with};
+use crate::water::gtilde::{gtilde_by_products, gtilde_image, gtilde_with};
 use crate::water::mesh::Mesh;
 use crate::water::zone::ZoneRates;
 use crate::water::{Hydrodynamics, WaterState, WaterWork};
@@ -245,7 +245,13 @@ impl LineWater {
         // 17 s → 7.6 s); below that the row-by-row sum is quicker (§7.2).
         let many = mesh.interface.len() * modes.len() >= 4096;
         let gtilde = if fast && many {
-            gtilde_by_products(&mesh, modes, rule, kernel_length)
+            let mut g = gtilde_by_products(&mesh, modes, rule, kernel_length);
+            if kernel.depth.is_some() {
+                // The bed's image term, row by row (smooth: the image is at
+                // least 2(h − d) from the interface).
+                g += gtilde_image(&mesh, modes, rule, &kernel);
+            }
+            g
         } else {
             gtilde_with(&mesh, modes, rule, &kernel)
         };
@@ -267,17 +273,10 @@ impl LineWater {
             }
             e
         });
-        if fast && kernel.depth.is_some() {
-            // plan::resolve refuses this; a configuration built by hand may not be resolved.
-            return Err(FastError::Inapplicable(
-                "it is written for infinitely deep water (water.depth is set)".into(),
-            )
-            .into());
-        }
         if fast {
             let fast = FastHistory::build(
                 &mesh,
-                kernel_length,
+                &kernel,
                 gravity,
                 &scheme,
                 &gtilde,

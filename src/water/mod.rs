@@ -11,6 +11,8 @@
 pub mod bem;
 pub mod dispersion;
 pub mod fast;
+pub mod fast_bed;
+pub mod fast_surface;
 pub mod green;
 pub mod gtilde;
 pub mod line;
