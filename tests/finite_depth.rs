@@ -325,3 +325,51 @@ fn check_reports_the_critical_speeds_of_the_depth() {
         .iter()
         .all(|w| w.kind != "near_shallow_water_speed"));
 }
+
+/// G̃ over a bed: the matrix-product sums of the fast path
+/// (`gtilde_by_products_with`, the image's pairs joining the far-field
+/// products) equal the reference row-by-row quadrature to 1e-12 of the
+/// peak, for every wetted surface, both G̃ rules, a bed close under the
+/// beam (h = 2d: image pairs in every distance class) and a far one, and
+/// the bed's term is not nothing (it moves G̃ by more than 1e-3 of the
+/// peak at h = 2d).
+#[test]
+fn gtilde_over_a_bed_by_products_matches_the_reference() {
+    use landing_fsi::config::{GtildeRule, WettedSurface};
+    use landing_fsi::water::gtilde::{gtilde_by_products_with, gtilde_with};
+    for surface in [
+        WettedSurface::Draft,
+        WettedSurface::Closed,
+        WettedSurface::Waterline,
+    ] {
+        for rule in [GtildeRule::Exact, GtildeRule::Centre] {
+            let mut c = landing_fsi::plan::paper();
+            c.water.free_surface_elements_per_side = 60;
+            c.water.wetted_surface = surface;
+            c.water.gtilde_rule = rule;
+            c.floating_beam.modes = 30;
+            let c = landing_fsi::plan::resolve(c).expect("valid");
+            let st = landing_fsi::structure::modal::Structure::new(&c);
+            let mesh = landing_fsi::water::mesh::Mesh::from_config(&c);
+            let r0 = c.water.log_kernel_length.unwrap();
+            let deep = gtilde_with(&mesh, &st.floating, rule, &Kernel::deep(r0));
+            for h in [2.0 * c.floating_beam.draft, 5.0] {
+                let k = Kernel::new(r0, Some(h));
+                let a = gtilde_with(&mesh, &st.floating, rule, &k);
+                let b = gtilde_by_products_with(&mesh, &st.floating, rule, &k);
+                let cells = || (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |m| (i, m)));
+                let peak = cells().fold(0.0f64, |p, (i, m)| p.max(a[(i, m)].abs()));
+                let worst = cells().fold(0.0f64, |p, (i, m)| p.max((a[(i, m)] - b[(i, m)]).abs()));
+                let bed = cells().fold(0.0f64, |p, (i, m)| p.max((a[(i, m)] - deep[(i, m)]).abs()));
+                println!("{surface:?}, {rule:?}, h = {h}: products {:.1e}, the bed's term {:.1e} of the peak", worst / peak, bed / peak);
+                assert!(
+                    worst <= 1e-12 * peak,
+                    "{surface:?}, {rule:?}, h = {h}: {worst:e} of {peak:e}"
+                );
+                if h < 1.0 {
+                    assert!(bed > 1e-3 * peak, "{bed:e}");
+                }
+            }
+        }
+    }
+}

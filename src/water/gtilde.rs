@@ -21,23 +21,11 @@ pub fn gtilde(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: f64) -> Mat<
 /// collocation point's image (smooth: the image is at least 2(h − d)
 /// from the interface).
 pub fn gtilde_with(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, kernel: &Kernel) -> Mat<f64> {
-    gtilde_parts(mesh, modes, rule, kernel, true)
+    gtilde_parts(mesh, modes, rule, kernel)
 }
 
-/// The bed's image term of G̃ alone, ∫_S ln(r'_i/(2h)) f_m dl (zero on deep
-/// water): added to [`gtilde_by_products`]'s direct term where that is used.
-pub fn gtilde_image(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, kernel: &Kernel) -> Mat<f64> {
-    gtilde_parts(mesh, modes, rule, kernel, false)
-}
-
-/// G̃'s rows: the direct term if `direct`, and the image term of a bed.
-fn gtilde_parts(
-    mesh: &Mesh,
-    modes: &BeamModes,
-    rule: GtildeRule,
-    kernel: &Kernel,
-    direct: bool,
-) -> Mat<f64> {
+/// G̃'s rows: the direct term, and the image term of a bed.
+fn gtilde_parts(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, kernel: &Kernel) -> Mat<f64> {
     use rayon::prelude::*;
     let n = mesh.len();
     let nm = modes.len();
@@ -119,9 +107,7 @@ fn gtilde_parts(
         .map(|i| {
             let p = mesh.elements[i].centre;
             let mut row = vec![0.0; nm];
-            if direct {
-                add_row(p, kernel.ln_length(), &mut row);
-            }
+            add_row(p, kernel.ln_length(), &mut row);
             if let Some((q, ln_len)) = kernel.image(p) {
                 add_row(q, ln_len, &mut row);
             }
@@ -140,11 +126,24 @@ fn gtilde_parts(
 /// where the modes are smooth on it; the rows of the mirror half from their
 /// mirror images. Equal to [`gtilde`] to round-off (tested).
 pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: f64) -> Mat<f64> {
+    gtilde_by_products_with(mesh, modes, rule, &Kernel::deep(r0))
+}
+
+/// [`gtilde_by_products`] with any kernel: over a bed every row is also
+/// summed from its collocation point's image (every pair far there, so
+/// its weights join the same products).
+pub fn gtilde_by_products_with(
+    mesh: &Mesh,
+    modes: &BeamModes,
+    rule: GtildeRule,
+    kernel: &Kernel,
+) -> Mat<f64> {
     use crate::numerics::linalg::product;
     use rayon::prelude::*;
     let n = mesh.len();
     let nm = modes.len();
-    let ln_r0 = r0.ln();
+    let ln_r0 = kernel.ln_length();
+    let ln_image = kernel.image([0.0, 0.0]).map(|(_, l)| l);
     let gauss = Rule::gauss(16);
     let singular = Rule::gauss(24);
     let nq = gauss.nodes.len();
@@ -169,10 +168,15 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
                 .enumerate()
                 .map(|(j, e)| {
                     let int = modes.integral(m, e.start[0], e.end[0]);
-                    if rule == GtildeRule::Centre {
+                    let c = if rule == GtildeRule::Centre {
                         -ln_r0 * centre[(j, m)] * e.length
                     } else {
                         -ln_r0 * int
+                    };
+                    match ln_image {
+                        None => c,
+                        Some(l) if rule == GtildeRule::Centre => c - l * centre[(j, m)] * e.length,
+                        Some(l) => c - l * int,
                     }
                 })
                 .sum()
@@ -227,39 +231,44 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
             );
             // Closer pairs, with the point's distance to the element, or
             // its element coordinates (u, v) (from the classification).
-            let mut near: Vec<(usize, usize, f64)> = Vec::new();
+            let mut near: Vec<(usize, usize, f64, Point)> = Vec::new();
             let mut middle: Vec<(usize, usize, f64, f64)> = Vec::new();
             for (r, i) in rows.clone().enumerate() {
-                let p = mesh.elements[i].centre;
-                for (j, e) in interface.iter().enumerate() {
-                    if rule != GtildeRule::Exact {
-                        il[(r, j)] = element_integrals(p, e).0;
-                        continue;
-                    }
-                    let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
-                    let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
-                    let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
-                    let h = 0.5 * e.length;
-                    let dist = (u.clamp(-h, h) - u).hypot(v);
-                    if dist >= 3.0 * e.length || (!smooth && dist >= e.length) {
-                        // ∫ ln r over the element is the same rule's sum.
-                        let mut int = 0.0;
-                        for (q, (&x, &wt)) in
-                            far_rule.nodes.iter().zip(&far_rule.weights).enumerate()
-                        {
-                            let s = h * x;
-                            let wq = wt * h * 0.5 * ((s - u) * (s - u) + v * v).ln();
-                            w[(r, j * nq_far + q)] = wq;
-                            int += wq;
+                let centre_i = mesh.elements[i].centre;
+                // The point itself, and over a bed its image: their
+                // integrals add (from zero, so deep water's are as before).
+                let image = kernel.image(centre_i).map(|(q, _)| q);
+                for p in std::iter::once(centre_i).chain(image) {
+                    for (j, e) in interface.iter().enumerate() {
+                        if rule != GtildeRule::Exact {
+                            il[(r, j)] += element_integrals(p, e).0;
+                            continue;
                         }
-                        il[(r, j)] = int;
-                        continue;
-                    }
-                    il[(r, j)] = element_integrals(p, e).0;
-                    if dist >= e.length {
-                        middle.push((r, j, u, v));
-                    } else {
-                        near.push((r, j, dist));
+                        let dx = [p[0] - e.centre[0], p[1] - e.centre[1]];
+                        let u = dx[0] * e.tangent[0] + dx[1] * e.tangent[1];
+                        let v = dx[0] * e.normal[0] + dx[1] * e.normal[1];
+                        let h = 0.5 * e.length;
+                        let dist = (u.clamp(-h, h) - u).hypot(v);
+                        if dist >= 3.0 * e.length || (!smooth && dist >= e.length) {
+                            // ∫ ln r over the element is the same rule's sum.
+                            let mut int = 0.0;
+                            for (q, (&x, &wt)) in
+                                far_rule.nodes.iter().zip(&far_rule.weights).enumerate()
+                            {
+                                let s = h * x;
+                                let wq = wt * h * 0.5 * ((s - u) * (s - u) + v * v).ln();
+                                w[(r, j * nq_far + q)] += wq;
+                                int += wq;
+                            }
+                            il[(r, j)] += int;
+                            continue;
+                        }
+                        il[(r, j)] += element_integrals(p, e).0;
+                        if dist >= e.length {
+                            middle.push((r, j, u, v));
+                        } else {
+                            near.push((r, j, dist, p));
+                        }
                     }
                 }
             }
@@ -283,9 +292,8 @@ pub fn gtilde_by_products(mesh: &Mesh, modes: &BeamModes, rule: GtildeRule, r0: 
                         }
                     }
                 }
-                for &(r, j, dist) in &near {
+                for &(r, j, dist, p) in &near {
                     let e = &interface[j];
-                    let p = mesh.elements[rows.start + r].centre;
                     let rl = if dist == 0.0 { &singular } else { &gauss };
                     if let Some(lagrange) = &lagrange {
                         // f − f_c as its interpolant through the element's

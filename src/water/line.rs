@@ -30,7 +30,7 @@ use crate::time::scheme::Scheme;
 use crate::water::bem::{Mirror, MirrorLayers};
 use crate::water::fast::{FastError, FastHistory, FastWork};
 use crate::water::green::Kernel;
-use crate::water::gtilde::{gtilde_by_products, gtilde_image, gtilde_with};
+use crate::water::gtilde::{gtilde_by_products_with, gtilde_with};
 use crate::water::mesh::Mesh;
 use crate::water::zone::ZoneRates;
 use crate::water::{Hydrodynamics, WaterState, WaterWork};
@@ -245,13 +245,7 @@ impl LineWater {
         // 17 s → 7.6 s); below that the row-by-row sum is quicker (§7.2).
         let many = mesh.interface.len() * modes.len() >= 4096;
         let gtilde = if fast && many {
-            let mut g = gtilde_by_products(&mesh, modes, rule, kernel_length);
-            if kernel.depth.is_some() {
-                // The bed's image term, row by row (smooth: the image is at
-                // least 2(h − d) from the interface).
-                g += gtilde_image(&mesh, modes, rule, &kernel);
-            }
-            g
+            gtilde_by_products_with(&mesh, modes, rule, &kernel)
         } else {
             gtilde_with(&mesh, modes, rule, &kernel)
         };
