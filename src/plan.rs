@@ -24,6 +24,7 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
     let mut errors = config.problems();
     if errors.is_empty() {
         errors = motion_problems(&config);
+        errors.extend(gear_problems(&config));
     }
     if !errors.is_empty() {
         return Err(ConfigErrors(errors));
@@ -156,6 +157,62 @@ pub fn operator_plan(c: &Config, mesh: &Mesh) -> (WaterOperator, String) {
         ),
     };
     (op, why)
+}
+
+/// How far inside the deck a unit may start, as a fraction of its free
+/// length: touching (to round-off in hand-written heights and pitches), not
+/// compressed. A settled start computes its own positions and is exempt.
+pub const GEAR_START_TOLERANCE: f64 = 0.01;
+
+/// The gear's plausibility rules on the parked aircraft
+/// ([`crate::structure::parked`]): no unit starts inside the deck beyond
+/// [`GEAR_START_TOLERANCE`] of its free length, and no unit's parked static
+/// stroke exceeds its free length (the landing beam would rest on the deck);
+/// units with neither spring nor damper are exempt.
+fn gear_problems(c: &Config) -> Vec<ConfigError> {
+    let mut p = Problems::default();
+    let units = c.gear.units();
+    for (i, (u, pk)) in units
+        .iter()
+        .zip(crate::structure::parked::parked_units(c))
+        .enumerate()
+    {
+        // A unit with neither spring nor damper carries nothing: exempt.
+        let carries = u.stiffness != 0.0 || u.damping != 0.0;
+        if carries && !c.touchdown.settled && pk.initial_gap < -GEAR_START_TOLERANCE * u.free_length
+        {
+            p.push(
+                "touchdown.z",
+                c.touchdown.z,
+                format!(
+                    "puts gear unit {:?} {:.6} m inside the deck at t = 0 (touchdown.pitch = {} rad, the unit at x̄ = {} m, free length {} m); a unit may start touching the deck, at most {} % of its free length inside it: raise touchdown.z or change touchdown.pitch",
+                    u.name,
+                    -pk.initial_gap,
+                    c.touchdown.pitch,
+                    u.position,
+                    u.free_length,
+                    100.0 * GEAR_START_TOLERANCE
+                ),
+            );
+        }
+        if let (Some(stroke), Some(share)) = (pk.stroke, pk.share) {
+            if stroke > u.free_length {
+                p.push(
+                    &c.gear.path(i, "stiffness"),
+                    u.stiffness,
+                    format!(
+                        "gives gear unit {:?} a parked static stroke of {:.6} m ({:.1} % of the weight {:.6} N/m over K), more than its free length {} m: the landing beam would rest on the deck. K is in N/m per metre of width (not kN/m)",
+                        u.name,
+                        stroke,
+                        100.0 * share,
+                        crate::structure::parked::parked_weight(c),
+                        u.free_length
+                    ),
+                );
+            }
+        }
+    }
+    p.0
 }
 
 /// The rules that need the physics, checked once every field is sound on

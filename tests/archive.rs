@@ -672,7 +672,8 @@ fn step_must_be_whole_nanoseconds() {
 #[test]
 fn diverged_run_finishes_the_archive() {
     let mut c = small();
-    c.gravity = 1e308;
+    // Passes every rule, overflows at the first step: a damper of 1e308.
+    c.gear.single_mut().unwrap().damping = 1e308;
     let cfg = write_config(&c, "div.json");
     let out = temp("div.mcap");
     let o = bin()

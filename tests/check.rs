@@ -145,7 +145,13 @@ fn radiated_waves_stop_at_the_nyquist_frequency() {
 #[test]
 fn a_fine_free_surface_carries_the_radiated_waves() {
     let mut c = landing_fsi::plan::paper();
-    c.gear.single_mut().unwrap().stiffness = 200.0;
+    // A soft gear (K = 200 N/m: a 0.5 Hz landing system) on a leg long
+    // enough to hold the parked aircraft (0.98 m of stroke), lifted by as
+    // much so that it still just touches at t = 0.
+    let g = c.gear.single_mut().unwrap();
+    g.stiffness = 200.0;
+    g.free_length += 1.4;
+    c.touchdown.z += 1.4;
     c.water.interface_elements = 200;
     c.water.free_surface_element_length = Some(0.078);
     let fine = valid(&c);

@@ -138,13 +138,14 @@ fn run_prints_a_summary_of_peaks() {
     }
 }
 
-/// A configuration that passes every rule but whose state overflows (g =
-/// 1e308 m/s²) stops at the first step, names the step and the quantity,
+/// A configuration that passes every rule but whose state overflows (a
+/// gear damper of 1e308 N s/m) stops at the first step, names the step and the quantity,
 /// exits 3, and the history holds the steps done (just t = 0).
 #[test]
 fn blow_up_stops_with_step_and_cause() {
     let mut c = small();
-    c.gravity = 1e308;
+    // Passes every rule, overflows at the first step: a damper of 1e308.
+    c.gear.single_mut().unwrap().damping = 1e308;
     let cfg = write(&c, "blowup.json");
     let csv = temp("blowup.csv");
     let out = bin()

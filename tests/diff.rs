@@ -475,6 +475,9 @@ fn a_topic_only_in_one_file() {
 fn an_interrupted_run_against_a_complete_one() {
     let mut c = small();
     c.time.end = 300.0; // 60 000 steps: seconds, not milliseconds
+                        // The default kernel length: with the paper's R0 = 1 m this short
+                        // surface grows a spurious mode (D11) that bottoms the gear at 48 s.
+    c.water.log_kernel_length = None;
     let cfg = write_config(&c, "int.json");
     let (a, b) = (temp("int-a.mcap"), temp("int-b.mcap"));
     let run = |out: &Path| {
@@ -660,6 +663,7 @@ fn peak_kib_proc(a: &Path, b: &Path) -> (u64, i32) {
 fn peak_memory_is_bounded_independently_of_the_length() {
     let mut c = small();
     c.time.end = 100.0; // 20 000 steps
+    c.water.log_kernel_length = None; // no spurious growth (D11), no bottoming
     let a = archive(&c, "long-a.mcap");
     c.floating_beam.bending_stiffness *= 1.001;
     let b = archive(&c, "long-b.mcap");

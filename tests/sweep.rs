@@ -420,7 +420,7 @@ fn plan_and_index_from_records_match_run() {
         "cases": [
             { "name": "base", "set": {} },
             { "name": "sunk", "set": { "floating_beam.draft": -0.05 } },
-            { "name": "blowup", "set": { "gravity": 1e308 } }
+            { "name": "blowup", "set": { "gear.damping": 1e308 } }
         ],
         "grid": { "gear.damping": [5000.0, 10000.0] },
         "archive": { "no_free_surface": true, "every": 2 }

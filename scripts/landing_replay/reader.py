@@ -7,10 +7,15 @@
     t = run.times("/loads")             # seconds, one per archived step
     fd = run.field("/loads", "fd_over_f0")           # (steps,)
     w = run.field("/floating_beam", "w_centres")     # (steps, elements)
+    run.unit("/floating_beam", "w_centres")          # 'm', from the schema
+    X = run.centres("interface")                     # X of those elements [m]
+    f = run.fields("/gear", "unit_force", "unit_in_contact")   # one pass
     run.config["gear"], run.metadata["git_commit"]
 
-Every call streams the file chunk by chunk (memory: one chunk and the
-values asked for, whatever the file's length). Nothing in the file is
+Numbers come as float64, booleans as bool and text as str arrays. Each
+read streams the file chunk by chunk (memory: one chunk and the values
+asked for, whatever the file's length); `fields` reads several fields of a
+topic in one pass, and a field once read is kept (`field` again is free). Nothing in the file is
 trusted (`mcap_read`): a damaged archive raises `ArchiveError`, whose
 `str()` is one line naming the file and what is wrong. An archive cut short
 by a killed run reads up to its last whole chunk, with `complete` False.
@@ -57,6 +62,7 @@ class Archive:
         self._channels: dict[int, str] = {}
         self._schemas: dict[str, dict] = {}
         self._times: dict[str, np.ndarray] = {}
+        self._values: dict[tuple[str, str], np.ndarray] = {}
         self.damage: str | None = None
         self._scan_head()
 
@@ -190,28 +196,74 @@ class Archive:
 
     def field(self, topic: str, name: str) -> np.ndarray:
         """The values of field `name` of every `topic` message: shape (steps,)
-        for a number, (steps, n) for an array of n numbers. `name` may be
-        dotted for nested fields ('peaks.value'); through an array of
-        objects it takes the field of each. A missing value (JSON null)
-        is NaN."""
-        rows = []
-        times = []
-        for _, t, data in self.messages(topic):
-            try:
-                doc = json.loads(data)
-            except (ValueError, RecursionError):
-                raise ArchiveError(self.path, f"a {topic} message at t = {t * 1e-9:g} s is not JSON") from None
-            value = _dig(doc, name.split("."))
-            if value is _MISSING:
-                raise KeyError(f"{self.path}: {topic} has no field {name!r} (at t = {t * 1e-9:g} s; it has {', '.join(doc)})")
-            rows.append(value)
-            times.append(t)
-        self._times.setdefault(topic, np.array(times, dtype=np.int64))
-        try:
-            return np.array([_nan(v) for v in rows], dtype=np.float64)
-        except (ValueError, TypeError):
-            raise ArchiveError(self.path, f"{topic}.{name} is not numbers of one shape in every message") from None
+        for a value, (steps, n) for an array of n values; float64 for
+        numbers (a JSON null is NaN), bool for booleans, str for text.
+        `name` may be dotted for nested fields ('peaks.value'); through an
+        array of objects it takes the field of each. Kept once read."""
+        return self.fields(topic, name)[name]
 
+    def fields(self, topic: str, *names: str) -> dict[str, np.ndarray]:
+        """Several fields of `topic` (see `field`) in one pass over the file:
+        {name: values}."""
+        todo = [n for n in dict.fromkeys(names) if (topic, n) not in self._values]
+        if todo:
+            rows: dict[str, list] = {n: [] for n in todo}
+            times = []
+            for _, t, data in self.messages(topic):
+                try:
+                    doc = json.loads(data)
+                except (ValueError, RecursionError):
+                    raise ArchiveError(self.path, f"a {topic} message at t = {t * 1e-9:g} s is not JSON") from None
+                for n in todo:
+                    value = _dig(doc, n.split("."))
+                    if value is _MISSING:
+                        raise KeyError(f"{self.path}: {topic} has no field {n!r} (at t = {t * 1e-9:g} s; it has {', '.join(doc)})")
+                    rows[n].append(value)
+                times.append(t)
+            self._times.setdefault(topic, np.array(times, dtype=np.int64))
+            for n in todo:
+                self._values[(topic, n)] = self._array(topic, n, rows[n])
+        return {n: self._values[(topic, n)] for n in names}
+
+    def _array(self, topic: str, name: str, rows: list) -> np.ndarray:
+        kinds = set()
+        _leaf_types(rows, kinds)
+        try:
+            if kinds and kinds <= {bool}:
+                return np.array(rows, dtype=bool)
+            if kinds and kinds <= {str}:
+                return np.array(rows, dtype=str)
+            if kinds <= {int, float, type(None)}:
+                return np.array([_nan(v) for v in rows], dtype=np.float64)
+        except (ValueError, TypeError):
+            pass
+        raise ArchiveError(self.path, f"{topic}.{name} is not values of one kind and shape in every message") from None
+
+    def unit(self, topic: str, name: str) -> str | None:
+        """The unit of field `name` of `topic` as its schema states it (the
+        trailing [...] of the field's description: 'm', 'N/m', '1' for a
+        pure number); None where the schema gives none."""
+        node = self.schema(topic)
+        for part in name.split("."):
+            while isinstance(node, dict) and node.get("type") == "array" and "items" in node:
+                node = node["items"]
+            node = (node or {}).get("properties", {}).get(part) if isinstance(node, dict) else None
+            if node is None:
+                raise KeyError(f"{self.path}: the schema of {topic} has no field {name!r}")
+        text = node.get("description", "")
+        if text.endswith("]") and "[" in text:
+            return text[text.rindex("[") + 1 : -1]
+        return None
+
+    def centres(self, kind: str = "interface") -> np.ndarray:
+        """X of the element centres [m] of `kind` ('interface': the order of
+        /pressure and the /floating_beam *_centres arrays; 'free_surface':
+        the order of /free_surface arrays), from /mesh."""
+        if kind not in ("interface", "free_surface"):
+            raise ValueError(f"kind is 'interface' or 'free_surface', not {kind!r}")
+        m = self.fields("/mesh", "start_x", "end_x", kind)
+        idx = m[kind][0].astype(np.int64)
+        return 0.5 * (m["start_x"][0][idx] + m["end_x"][0][idx])
     def __repr__(self) -> str:
         state = "complete" if self.complete else "cut off"
         return f"Archive({self.path!r}, format {self.metadata.get('format_version')}, {len(self.topics)} topics, {state})"
@@ -228,6 +280,14 @@ def _dig(doc, parts):
             return _MISSING
         doc = doc[p]
     return doc
+
+
+def _leaf_types(v, out: set) -> None:
+    if isinstance(v, list):
+        for x in v:
+            _leaf_types(x, out)
+    else:
+        out.add(type(v))
 
 
 def _nan(v):

@@ -295,7 +295,18 @@ impl Config {
                     "floating_beam.mass_per_length",
                     fb.mass_per_length,
                     format!(
-                        "must equal water.density × floating_beam.draft = {md} (floating equilibrium, relative tolerance {BUOYANCY_TOLERANCE:e})"
+                        "must equal water.density × floating_beam.draft = {md} (floating equilibrium, relative tolerance {BUOYANCY_TOLERANCE:e}); {}",
+                        if !(990.0..=1050.0).contains(&w.density) {
+                            format!(
+                                "water.density = {} kg/m³ is not water's (fresh 1000, sea 1025): if that is the slip, change water.density; else set floating_beam.mass_per_length = {md}",
+                                w.density
+                            )
+                        } else {
+                            format!(
+                                "change floating_beam.mass_per_length to {md}, or floating_beam.draft to mass_per_length / water.density = {}",
+                                fb.mass_per_length / w.density
+                            )
+                        }
                     ),
                 );
             }

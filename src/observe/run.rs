@@ -117,6 +117,14 @@ impl<'m> Simulation<'m> {
                     cause,
                 };
             }
+            // A bottomed unit ends the run at the step it bottoms (issue 29):
+            // that step is not shown, as a diverged one is not.
+            if let Some(cause) = self.stepper.bottomed() {
+                break RunEnd::Diverged {
+                    step: step + 1,
+                    cause,
+                };
+            }
             observer.observe(&self.frame())?;
         };
         observer.finish(&end)?;

@@ -7,4 +7,5 @@ pub mod beam_modes;
 pub mod gear;
 pub mod modal;
 pub mod motion;
+pub mod parked;
 pub mod sampling;

@@ -381,6 +381,24 @@ impl<'m> Stepper<'m> {
         Ok(())
     }
 
+    /// Why the state just solved cannot go on, if a gear unit has bottomed:
+    /// compressed to its free length, the landing beam on the deck, which
+    /// a spring–damper gear does not model. Units with neither spring nor
+    /// damper carry nothing and are not checked.
+    pub fn bottomed(&self) -> Option<String> {
+        let gear = &self.model.structure.gear;
+        gear.units.iter().enumerate().find_map(|(u, unit)| {
+            let compression = -self.gear.ext[u];
+            let carries = unit.spring != 0.0 || unit.damper != 0.0;
+            (carries && self.gear.acts[u] && compression >= unit.free_length).then(|| {
+                format!(
+                    "gear unit {:?} bottomed: compressed {compression:.6} m, its free length {} m (the landing beam reached the deck; a stiffer gear, or a smaller sink rate)",
+                    unit.name, unit.free_length
+                )
+            })
+        })
+    }
+
     /// What the next step and the observers need of the state just solved:
     /// every unit's extension, its rates and force (the rows are this
     /// step's already), and under generalized-α the equation residual.

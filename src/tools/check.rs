@@ -115,6 +115,110 @@ pub struct ZoneReport {
     pub excited: Vec<(String, f64)>,
 }
 
+/// The largest sink rate `check` takes for a landing without a warning
+/// (m/s): above CS 25.473's design limit of 3.05 m/s, with margin.
+pub const SINK_RATE_LIMIT: f64 = 4.0;
+
+/// The range of g (m/s²) `check` takes without a warning: Earth's, pole to
+/// equator and a little beyond.
+pub const GRAVITY_RANGE: (f64, f64) = (9.7, 9.9);
+
+/// The fraction of a unit's free length its parked static stroke may take
+/// before `check` warns.
+pub const STROKE_WARNING: f64 = 0.8;
+
+/// Inputs a valid configuration accepts that are probably slips: a sink
+/// rate beyond [`SINK_RATE_LIMIT`], a climbing touchdown, g outside
+/// [`GRAVITY_RANGE`], a parked deck deflection beyond the deck's
+/// thickness, a static stroke beyond [`STROKE_WARNING`] of the free length.
+fn plausibility_warnings(c: &Config, out: &mut Vec<Warning>) {
+    let t = &c.touchdown;
+    if t.vz <= -SINK_RATE_LIMIT {
+        out.push(Warning {
+            kind: "sink_rate",
+            fields: vec!["touchdown.vz"],
+            message: format!(
+                "touchdown.vz = {} m/s: a sink rate of {} m/s, beyond {SINK_RATE_LIMIT} m/s (CS 25.473's design limit landing is 3.05 m/s; 10 m/s is a crash); check the sign and the units",
+                t.vz,
+                -t.vz
+            ),
+        });
+    }
+    if t.vz > 0.0 {
+        out.push(Warning {
+            kind: "climbing_touchdown",
+            fields: vec!["touchdown.vz"],
+            message: format!(
+                "touchdown.vz = {} m/s > 0: the aircraft climbs at touchdown (Z is up; a landing sinks with vz < 0)",
+                t.vz
+            ),
+        });
+    }
+    let (g_lo, g_hi) = GRAVITY_RANGE;
+    if !(g_lo..=g_hi).contains(&c.gravity) {
+        out.push(Warning {
+            kind: "gravity",
+            fields: vec!["gravity"],
+            message: format!(
+                "gravity = {} m/s² is not Earth's ({g_lo}–{g_hi} m/s²); g is in m/s², 9.81",
+                c.gravity
+            ),
+        });
+    }
+    // The deck under the parked aircraft: the infinite beam's Winkler peak
+    // P β/(2ρg), or the whole beam's sinkage P/(ρ g L) if that is more.
+    let fb = &c.floating_beam;
+    let weight = crate::structure::parked::parked_weight(c);
+    let rg = c.water.density * c.gravity;
+    let beta = (rg / (4.0 * fb.bending_stiffness)).powf(0.25);
+    let deflection = (weight * beta / (2.0 * rg)).max(weight / (rg * fb.length));
+    if deflection > fb.thickness {
+        out.push(Warning {
+            kind: "deck_deflection",
+            fields: vec![
+                "floating_beam.bending_stiffness",
+                "floating_beam.thickness",
+                "landing_beam.mass_per_length",
+            ],
+            message: format!(
+                "the parked aircraft ({} N/m) bends the deck about {} m (P β/2ρg, β = (ρg/4EI)^¼), more than its thickness {} m: check floating_beam.bending_stiffness (N m² per metre of width) and the aircraft's mass per length",
+                sig(weight, 4),
+                sig(deflection, 4),
+                fb.thickness
+            ),
+        });
+    }
+    let units = c.gear.units();
+    for (i, (u, pk)) in units
+        .iter()
+        .zip(crate::structure::parked::parked_units(c))
+        .enumerate()
+    {
+        if let Some(stroke) = pk.stroke {
+            if stroke > STROKE_WARNING * u.free_length && stroke <= u.free_length {
+                out.push(Warning {
+                    kind: "static_stroke",
+                    fields: vec![
+                        match c.gear {
+                            crate::config::GearSpec::Single(_) => "gear.stiffness",
+                            crate::config::GearSpec::Units(_) => "gear[].stiffness",
+                        },
+                        "landing_beam.mass_per_length",
+                    ],
+                    message: format!(
+                        "gear unit {:?} ({}) is compressed {} m parked, {:.0} % of its free length {} m: a landing's dynamic stroke will bottom it; K is in N/m per metre of width",
+                        u.name,
+                        c.gear.path(i, "stiffness"),
+                        sig(stroke, 4),
+                        100.0 * stroke / u.free_length,
+                        u.free_length
+                    ),
+                });
+            }
+        }
+    }
+}
+
 /// Finite depth as `check` reports it (D13).
 #[derive(Debug, Clone, Serialize)]
 pub struct DepthReport {
@@ -179,6 +283,10 @@ pub struct UnitReport {
     /// Share of the parked weight it carries on a rigid deck, where that
     /// is statically determinate (one unit, or two at different places).
     pub static_share: Option<f64>,
+    /// Its parked static stroke on a rigid deck (m), where the share is known.
+    pub static_stroke: Option<f64>,
+    /// Its free length (m).
+    pub free_length: f64,
 }
 
 /// Something a valid configuration implies that is probably not meant, and
@@ -469,6 +577,7 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
             }
         }
     }
+    plausibility_warnings(c, &mut out);
     if c.touchdown.ax > 0.0 {
         out.push(Warning {
             kind: "accelerating_rollout",
@@ -636,25 +745,18 @@ impl CheckReport {
         });
         let absorbing_zone = zone_report(c, extent, end_time);
         let units = c.gear.units();
-        let gap0 = c.touchdown.z - 0.5 * fb.thickness;
         let (lo, hi) = rollout.range(end_time);
         let gear_units = units
             .iter()
-            .enumerate()
-            .map(|(i, u)| UnitReport {
+            .zip(crate::structure::parked::parked_units(c))
+            .map(|(u, pk)| UnitReport {
                 name: u.name.clone(),
                 position: u.position,
                 contact_range: (lo + u.position, hi + u.position),
-                initial_gap: gap0 + c.touchdown.pitch * u.position - u.free_length,
-                // Lever rule about the landing beam's centre of mass (its middle).
-                static_share: match units.len() {
-                    1 => Some(1.0),
-                    2 if units[0].position != units[1].position => {
-                        let other = units[1 - i].position;
-                        Some(other / (other - u.position))
-                    }
-                    _ => None,
-                },
+                initial_gap: pk.initial_gap,
+                static_share: pk.share,
+                static_stroke: pk.stroke,
+                free_length: pk.free_length,
             })
             .collect();
         let (water_operator, water_operator_reason) = crate::plan::operator_plan(c, &mesh);
@@ -817,6 +919,21 @@ impl fmt::Display for CheckReport {
                 u.static_share
                     .map(|s| format!(", carries {:.1} % of the parked weight", 100.0 * s))
                     .unwrap_or_default()
+            )?;
+            writeln!(
+                f,
+                "  {:<13} free length {} m{}",
+                "",
+                u.free_length,
+                u.static_stroke
+                    .map(|x| format!(
+                        ", parked static stroke {} m ({:.1} % of it)",
+                        sig(x, 4),
+                        100.0 * x / u.free_length
+                    ))
+                    .unwrap_or_else(|| {
+                        ", parked static stroke not determinate (more than two units)".into()
+                    })
             )?;
         }
         if let Some(fr) = self.lift_fraction {

@@ -387,3 +387,82 @@ def test_a_message_nested_past_the_parser_is_one_line(small_archive, tmp_path):
     with pytest.raises(ArchiveError) as e:
         archive.read(str(bad))
     assert str(bad) in str(e.value) and "\n" not in str(e.value)
+
+
+def test_fields_kinds_units_and_centres(binary, tmp_path):
+    """The reader's API for any archive (issue 29, item 7): booleans as bool
+    (`unit_in_contact`), text as str (`/events.unit`), several fields in one
+    pass and a field once read kept, each field's unit from the schema, and
+    the X of the element centres from /mesh in the order of the arrays."""
+    config = json.loads(small_config(tmp_path).read_text())
+    config["landing_beam"]["modes"] = 2
+    config["gear_contact"] = "unilateral"
+    config["gear"] = [
+        {"name": "main", "position": -0.2, "stiffness": 2e4, "damping": 0.0, "free_length": 0.1},
+        {"name": "nose", "position": 0.3, "stiffness": 1e4, "damping": 0.0, "free_length": 0.1},
+    ]
+    config["touchdown"].update({"x": 0.0, "vx": 0.0, "ax": 0.0, "vz": -0.3, "z": 0.16})
+    config["time"].update({"step": 0.002, "end": 0.2})
+    path = tmp_path / "units.json"
+    path.write_text(json.dumps(config))
+    archive = tmp_path / "units.mcap"
+    subprocess.run([binary, "run", path, "-o", archive, "-q"], check=True)
+    run = read_archive(archive)
+
+    contact = run.field("/gear", "unit_in_contact")
+    assert contact.dtype == bool and contact.shape == (101, 2) and contact.any() and not contact.all()
+    units = run.field("/events", "unit")
+    assert units.dtype.kind == "U" and set(units) <= {"main", "nose"} and len(units) > 0
+    assert run.field("/events", "event").dtype.kind == "U"
+
+    # One pass for several fields; then every read is kept.
+    passes = []
+    original = run.messages
+
+    def counting(topic=None):
+        passes.append(topic)
+        return original(topic)
+
+    run.messages = counting
+    got = run.fields("/floating_beam", "w_centres", "moment_mid", "w_mid")
+    assert passes == ["/floating_beam"] and got["w_centres"].shape[0] == 101
+    run.field("/floating_beam", "moment_mid")
+    run.fields("/floating_beam", "w_centres", "w_mid")
+    assert passes == ["/floating_beam"]
+    assert np.array_equal(got["moment_mid"], read_archive(archive).field("/floating_beam", "moment_mid"))
+
+    assert run.unit("/floating_beam", "w_centres") == "m"
+    assert run.unit("/loads", "fd") == "N/m"
+    assert run.unit("/gear", "unit_in_contact") == "1"
+    assert run.unit("/summary", "peaks.value") is not None
+    with pytest.raises(KeyError):
+        run.unit("/loads", "no_such_field")
+
+    x = run.centres("interface")
+    n = config["water"]["interface_elements"]
+    length = config["floating_beam"]["length"]
+    assert x.shape == (n,) and np.allclose(x, -length / 2 + (np.arange(n) + 0.5) * length / n)
+    xf = run.centres("free_surface")
+    assert xf.shape == (2 * config["water"]["free_surface_elements_per_side"],)
+    assert xf[0] < -length / 2 and xf[-1] > length / 2 and np.all(np.diff(xf) > 0)
+    assert run.field("/free_surface", "eta").shape[1] == xf.shape[0]
+
+
+def test_landing_python_chooses_the_interpreter_for_every_script(tmp_path, small_archive):
+    """$LANDING_PYTHON picks the interpreter of scripts/replay as it does for
+    scripts/sweep-dask; the older $LANDING_REPLAY_PYTHON still works."""
+    marker = tmp_path / "used"
+    fake = tmp_path / "python"
+    fake.write_text(f"#!/bin/sh\necho \"$0\" > {marker}\nexit 7\n")
+    fake.chmod(0o755)
+    for var in ["LANDING_PYTHON", "LANDING_REPLAY_PYTHON"]:
+        env = {k: v for k, v in os.environ.items() if k not in ("LANDING_PYTHON", "LANDING_REPLAY_PYTHON")}
+        env[var] = str(fake)
+        marker.unlink(missing_ok=True)
+        out = subprocess.run([ROOT / "scripts" / "replay", small_archive], env=env, capture_output=True)
+        assert out.returncode == 7 and marker.read_text().strip() == str(fake), var
+    env = {k: v for k, v in os.environ.items() if k != "LANDING_REPLAY_PYTHON"}
+    env["LANDING_PYTHON"] = str(fake)
+    marker.unlink(missing_ok=True)
+    out = subprocess.run([ROOT / "scripts" / "sweep-dask", "x.json", "-o", tmp_path / "d"], env=env, capture_output=True)
+    assert out.returncode == 7 and marker.read_text().strip() == str(fake)

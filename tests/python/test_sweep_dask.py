@@ -71,7 +71,7 @@ SIX = [
     {"name": "base"},
     {"name": "stiff", "set": {"floating_beam.bending_stiffness": 4000.0}},
     {"name": "sunk", "set": {"floating_beam.draft": -0.05}},
-    {"name": "blowup", "set": {"gravity": 1e308}},
+    {"name": "blowup", "set": {"gear.damping": 1e308}},
 ]
 GRID = {"gear.damping": [5000.0, 10000.0]}
 
