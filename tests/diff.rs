@@ -1,7 +1,10 @@
 //! `landing-fsi diff`: identical runs, a changed stiffness found where and
-//! when it first shows, different Δt and mesh sizes, topics on one side
-//! only, an interrupted run, unreadable inputs, the tolerance rule, the
-//! streaming reader, and peak memory on long archives.
+//! when it first shows, different Δt and mesh sizes, an interrupted run,
+//! unreadable inputs, the tolerance rule, the streaming reader, and peak
+//! memory on long archives; in `diff/`: format versions (`formats.rs`),
+//! units and /summary entries named (`names.rs`), round-off, peak
+//! tolerances and resolved configurations (`roundoff.rs`), and what one
+//! archive's options left out (`left_out.rs`).
 mod common;
 
 use landing_fsi::archive::{
@@ -15,6 +18,15 @@ use std::process::{Command, Output, Stdio};
 use std::sync::atomic::AtomicBool;
 
 use common::{bin, small};
+
+#[path = "diff/formats.rs"]
+mod formats;
+#[path = "diff/left_out.rs"]
+mod left_out;
+#[path = "diff/names.rs"]
+mod names;
+#[path = "diff/roundoff.rs"]
+mod roundoff;
 
 fn temp(name: &str) -> PathBuf {
     common::temp_path("diff", name)
@@ -429,45 +441,6 @@ fn doubled_interface_elements_are_a_shape_change() {
         .contains("shapes differ on /mesh, /floating_beam, /pressure"));
 }
 
-/// A topic only in one file: reported as such (every message only on that
-/// side), exit 1; `--topics` restricted to the common topics: identical.
-#[test]
-fn a_topic_only_in_one_file() {
-    let opts = ArchiveOptions {
-        topics: [Topic::Gear, Topic::Loads].into(),
-        ..ArchiveOptions::default()
-    };
-    let a = archive_with(&small(), "one-a.mcap", &opts);
-    let b = archive(&small(), "one-b.mcap");
-    let (code, r) = diff_json(&a, &b, &[]);
-    assert_eq!(code, 1);
-    let fs = topic(&r, "/free_surface");
-    assert_eq!(
-        (fs["in_a"].as_bool(), fs["in_b"].as_bool()),
-        (Some(false), Some(true))
-    );
-    assert_eq!(fs["only_in_b"]["messages"], 51);
-    assert_eq!(fs["compared"], 0);
-    assert_eq!(topic(&r, "/gear")["outcome"], "identical");
-    assert!(r["verdict"]
-        .as_str()
-        .unwrap()
-        .contains("/free_surface only in B"));
-    let o = diff(&a, &b, &["--topics", "gear,free_surface"]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(text(&o).contains("/free_surface    only in B; 0 compared, 51 only in B"));
-    let (code, r) = diff_json(&a, &b, &["--topics", "/gear,loads,summary"]);
-    assert_eq!(code, 0, "{}", r["verdict"]);
-    assert_eq!(r["outcome"], "identical");
-    assert_eq!(r["topics"].as_array().unwrap().len(), 3);
-    // The selection's metadata difference is reported, not counted.
-    assert!(r["metadata"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .any(|m| m["key"] == "topics"));
-}
-
 /// An interrupted (SIGINT) run against the complete run of the same
 /// configuration: every common message equal, the rest only in the
 /// complete run, /summary's `end` and `steps_done` differ; exit 1.
@@ -600,12 +573,13 @@ fn the_stream_reads_what_the_mapped_reader_reads() {
     }
 }
 
-/// Peak resident memory (KiB) of `landing-fsi diff a b` in a child process.
-fn peak_kib(a: &Path, b: &Path) -> (u64, i32) {
+/// Peak resident memory (KiB) of `landing-fsi diff a b ARGS…` in a child process.
+fn peak_kib(a: &Path, b: &Path, args: &[&str]) -> (u64, i32) {
     let o = Command::new("/usr/bin/time")
         .arg("-v")
         .arg(env!("CARGO_BIN_EXE_landing-fsi"))
         .args(["diff", s(a), s(b)])
+        .args(args)
         .stdout(Stdio::null())
         .output()
         .expect("/usr/bin/time -v");
@@ -620,9 +594,10 @@ fn peak_kib(a: &Path, b: &Path) -> (u64, i32) {
 
 /// Peak memory with /proc when /usr/bin/time is not installed: VmHWM of
 /// the child, read until it exits (the peak is reached long before).
-fn peak_kib_proc(a: &Path, b: &Path) -> (u64, i32) {
+fn peak_kib_proc(a: &Path, b: &Path, args: &[&str]) -> (u64, i32) {
     let mut child = bin()
         .args(["diff", s(a), s(b)])
+        .args(args)
         .stdout(Stdio::null())
         .spawn()
         .expect("spawn");
@@ -648,7 +623,8 @@ fn peak_kib_proc(a: &Path, b: &Path) -> (u64, i32) {
 /// Peak memory is bounded independently of the file length: diffing two
 /// 20 000-step archives (every topic, free surface on: ≈ 170 MB each, every
 /// message parsed since the runs differ) stays below 32 MiB and within
-/// 8 MiB of diffing two 50-step archives.
+/// 8 MiB of diffing two 50-step archives, with `--roundoff` (two passes)
+/// too.
 ///
 /// The bound: the diff holds, per file, a 64 KiB read buffer and mcap's
 /// streaming window of the current chunk (compressed input and decompressed
@@ -678,10 +654,19 @@ fn peak_memory_is_bounded_independently_of_the_length() {
     } else {
         peak_kib_proc
     };
-    let (long, code) = measure(&a, &b);
+    let (long, code) = measure(&a, &b, &[]);
     assert_eq!(code, 1, "the runs differ");
-    let (short, code) = measure(&sa, &sb);
+    let (short, code) = measure(&sa, &sb, &[]);
     assert_eq!(code, 1);
+    // A tolerance on the fields' peaks reads both files twice, holding
+    // only the peaks between the passes.
+    let (long_peaks, code) = measure(&a, &b, &["--roundoff"]);
+    assert_eq!(code, 1, "the runs differ beyond round-off");
+    eprintln!("peak with --roundoff: {long_peaks} KiB");
+    assert!(
+        long_peaks < short + 8 * 1024,
+        "peak {long_peaks} KiB with --roundoff vs {short} KiB on 50 steps"
+    );
     eprintln!(
         "peak: {long} KiB diffing {:.0} MB of archives, {short} KiB on 50 steps",
         bytes as f64 / 1e6
@@ -797,305 +782,4 @@ fn the_worst_difference_is_over_its_tolerance_and_placed() {
     assert_eq!(p["position"]["m"].as_f64(), Some(x));
     let out = text(&diff(&a, &b, &["--topics", "pressure"]));
     assert!(out.contains(&format!("{field} (X = ")), "{out}");
-}
-
-/// A copy of the archive at `src` as format version `version` wrote it:
-/// every field a later version added (`archive::ADDED_FIELDS`) removed from
-/// the messages and the schemas, the topics a later version added dropped,
-/// /summary's peaks cut to version 1's six before version 2, and the
-/// metadata and /mesh saying `version`. Written by the stock `mcap` writer.
-fn as_version(src: &Path, out: &Path, version: u32) -> PathBuf {
-    use landing_fsi::archive::{ADDED_FIELDS, ADDED_TOPICS};
-    let bytes = std::fs::read(src).expect("read");
-    let later = |topic: &str| -> Vec<&str> {
-        ADDED_FIELDS
-            .iter()
-            .filter(|&&(v, t, _)| v > version && t == topic)
-            .map(|&(_, _, f)| f)
-            .collect()
-    };
-    let dropped = |topic: &str| ADDED_TOPICS.iter().any(|&(v, t)| v > version && t == topic);
-    let file = std::fs::File::create(out).unwrap();
-    let mut w = mcap::WriteOptions::new()
-        .profile("landing-fsi")
-        .create(std::io::BufWriter::new(file))
-        .unwrap();
-    let summary = mcap::read::Summary::read(&bytes).unwrap().unwrap();
-    for m in &summary.metadata_indexes {
-        let mut meta = mcap::read::metadata(&bytes, m).unwrap();
-        meta.metadata
-            .insert("format_version".into(), version.to_string());
-        w.write_metadata(&meta).unwrap();
-    }
-    for a in &summary.attachment_indexes {
-        w.attach(&mcap::read::attachment(&bytes, a).unwrap())
-            .unwrap();
-    }
-    let mut ids = BTreeMap::new();
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
-        let m = m.unwrap();
-        let topic = m.channel.topic.clone();
-        if dropped(&topic) {
-            continue;
-        }
-        let fields = later(&topic);
-        if let std::collections::btree_map::Entry::Vacant(slot) = ids.entry(m.channel.id) {
-            let s = m.channel.schema.as_ref().unwrap();
-            let mut schema: Value = serde_json::from_slice(&s.data).unwrap();
-            for f in &fields {
-                schema["properties"].as_object_mut().unwrap().remove(*f);
-                schema["required"]
-                    .as_array_mut()
-                    .unwrap()
-                    .retain(|r| r.as_str() != Some(*f));
-            }
-            if topic == "/mesh" {
-                schema["properties"]["format_version"]["const"] = version.into();
-            }
-            let data = serde_json::to_vec(&schema).unwrap();
-            let sid = w.add_schema(&s.name, &s.encoding, &data).unwrap();
-            let cid = w
-                .add_channel(sid, &topic, &m.channel.message_encoding, &BTreeMap::new())
-                .unwrap();
-            slot.insert(cid);
-        }
-        let mut v: Value = serde_json::from_slice(&m.data).unwrap();
-        for f in &fields {
-            v.as_object_mut().unwrap().remove(*f);
-        }
-        if topic == "/mesh" {
-            v["format_version"] = version.into();
-        }
-        if topic == "/summary" && version < 2 {
-            v["peaks"].as_array_mut().unwrap().truncate(6);
-        }
-        let header = mcap::records::MessageHeader {
-            channel_id: ids[&m.channel.id],
-            sequence: m.sequence,
-            log_time: m.log_time,
-            publish_time: m.publish_time,
-        };
-        w.write_to_known_channel(&header, &serde_json::to_vec(&v).unwrap())
-            .unwrap();
-    }
-    w.finish().unwrap();
-    out.to_path_buf()
-}
-
-/// An archive of format version 1 (or 2) against the same run in version
-/// 3: the fields only the newer version has are listed apart as format
-/// changes, with both versions and the version that added each, and are
-/// not differences (exit 0, "identical" in every topic); the same with a
-/// real change of the run finds it (exit 1) and still lists the format's
-/// changes apart. `verify` finds each rewritten file whole.
-#[test]
-fn format_versions_differ_without_the_runs_differing() {
-    let mut c = small();
-    c.time.end = 0.05;
-    let v3 = archive(&c, "fmt-v3.mcap");
-    for version in [1u32, 2] {
-        let old = as_version(&v3, &temp(&format!("fmt-v{version}.mcap")), version);
-        let v = landing_fsi::archive::verify(&old);
-        assert_eq!(v.verdict, landing_fsi::archive::Verdict::Whole, "{v}");
-        assert_eq!(v.format_version, Some(version));
-        for (a, b) in [(&old, &v3), (&v3, &old)] {
-            let (code, r) = diff_json(a, b, &[]);
-            assert_eq!(code, 0, "{}", r["verdict"]);
-            assert_eq!(r["outcome"], "identical", "{}", r["verdict"]);
-            let changes = r["format_changes"].as_array().expect("format changes");
-            let fields: Vec<&str> = changes
-                .iter()
-                .map(|c| c["field"].as_str().unwrap())
-                .collect();
-            assert!(fields.contains(&"/gear.unit_deck_moment"), "{fields:?}");
-            assert!(fields.contains(&"/summary.gear_unit_envelopes"));
-            assert!(fields.contains(&"/mesh.format_version"));
-            assert_eq!(
-                fields.contains(&"/gear.unit_force"),
-                version == 1,
-                "version 2 has the unit arrays"
-            );
-            assert_eq!(fields.contains(&"/summary.peaks"), version == 1);
-            for ch in changes {
-                let since = ch["since"].as_u64().unwrap() as u32;
-                assert!(since > version && since <= 3, "{ch}");
-            }
-            for t in r["topics"].as_array().unwrap() {
-                assert!(t["fields_only_in_a"].as_array().unwrap().is_empty(), "{t}");
-                assert!(t["fields_only_in_b"].as_array().unwrap().is_empty(), "{t}");
-                assert!(t["shape_changes"].as_array().unwrap().is_empty(), "{t}");
-            }
-            let verdict = r["verdict"].as_str().unwrap();
-            assert!(verdict.starts_with("identical"), "{verdict}");
-            assert!(verdict.contains("format versions"), "{verdict}");
-        }
-        let out = diff(&old, &v3, &[]);
-        assert_eq!(out.status.code(), Some(0));
-        let t = text(&out);
-        assert!(
-            t.contains(&format!("format    A version {version}, B version 3:")),
-            "{t}"
-        );
-        assert!(
-            t.contains("/gear.unit_deck_moment: field only in B, version 3"),
-            "{t}"
-        );
-    }
-    // A real change found across the versions.
-    let mut stiffer = c.clone();
-    stiffer.floating_beam.bending_stiffness *= 1.001;
-    let v3b = archive(&stiffer, "fmt-v3-stiffer.mcap");
-    let old = as_version(&v3, &temp("fmt-v1-again.mcap"), 1);
-    let (code, r) = diff_json(&old, &v3b, &[]);
-    assert_eq!(code, 1, "{}", r["verdict"]);
-    assert_eq!(r["outcome"], "different");
-    assert!(!r["format_changes"].as_array().unwrap().is_empty());
-    let fb = topic(&r, "/floating_beam");
-    assert_eq!(fb["outcome"], "different");
-    assert!(fb["fields_only_in_b"].as_array().unwrap().is_empty());
-}
-
-/// Per-unit values are named by their unit in diff's report: two units,
-/// one unit's damping changed; every place diff names in /gear's unit
-/// arrays and /summary's unit lists carries the unit of its index.
-#[test]
-fn diff_names_the_gear_unit_of_a_per_unit_value() {
-    use landing_fsi::config::{GearSpec, GearUnit};
-    let mut c = small();
-    c.time.end = 0.05;
-    let g = c.gear.units()[0].clone();
-    let units = |nose_damping: f64| {
-        GearSpec::Units(vec![
-            GearUnit {
-                name: "main".into(),
-                position: -0.2,
-                stiffness: 0.5 * g.stiffness,
-                damping: 0.5 * g.damping,
-                free_length: g.free_length,
-            },
-            GearUnit {
-                name: "nose".into(),
-                position: 0.3,
-                stiffness: 0.5 * g.stiffness,
-                damping: nose_damping,
-                free_length: g.free_length,
-            },
-        ])
-    };
-    c.gear = units(0.5 * g.damping);
-    let a = archive(&c, "units-a.mcap");
-    c.gear = units(0.6 * g.damping);
-    let b = archive(&c, "units-b.mcap");
-    let names = ["main", "nose"];
-    let mut named = 0;
-    for topics in ["gear", "summary"] {
-        let (code, r) = diff_json(&a, &b, &["--topics", topics]);
-        assert_eq!(code, 1);
-        for t in r["topics"].as_array().unwrap() {
-            for e in [&t["max_abs"], &t["worst"], &t["first_over"]] {
-                let Some(field) = e["field"].as_str() else {
-                    continue;
-                };
-                let index = [
-                    "/gear.unit_",
-                    "/summary.gear_units[",
-                    "/summary.gear_unit_envelopes[",
-                ]
-                .iter()
-                .find(|p| field.starts_with(*p))
-                .and_then(|_| {
-                    let i = field.find('[')?;
-                    field[i + 1..i + 1 + field[i + 1..].find(']')?]
-                        .parse::<usize>()
-                        .ok()
-                });
-                match index {
-                    Some(i) => {
-                        assert_eq!(e["unit"].as_str(), Some(names[i]), "{e}");
-                        named += 1;
-                    }
-                    None => assert!(e["unit"].is_null(), "{e}"),
-                }
-            }
-        }
-        let out = diff(&a, &b, &["--topics", topics]);
-        let t = text(&out);
-        if t.contains("/gear.unit_") {
-            assert!(
-                t.contains("(unit main)") || t.contains("(unit nose)"),
-                "{t}"
-            );
-        }
-    }
-    println!("{named} places named by their unit");
-    assert!(named > 0, "no unit value among the places reported");
-}
-
-/// /summary's values are placed and named as the per-step ones are: an
-/// envelope value (`design_envelope.floating_centres.moment.max[3]`) by its
-/// position from /mesh, a peak by its headline series and a design extreme
-/// by its beam, quantity and kind, each checked against the archived
-/// /summary itself (its `series`, `beam`, `quantity`, `kind`).
-#[test]
-fn summary_values_are_placed_and_named() {
-    let a = archive(&small(), "summary-a.mcap");
-    let mut c = small();
-    c.gear.single_mut().unwrap().damping *= 1.1;
-    let b = archive(&c, "summary-b.mcap");
-    let (code, r) = diff_json(&a, &b, &["--topics", "summary"]);
-    assert_eq!(code, 1, "{}", r["verdict"]);
-    let mb = by_topic(&b);
-    let (mesh, summary) = (&mb["/mesh"][0].1, &mb["/summary"][0].1);
-    let index = |rest: &str| -> usize { rest[..rest.find(']').unwrap()].parse().unwrap() };
-    let centre = |i: usize| {
-        let e = mesh["interface"][i].as_u64().unwrap() as usize;
-        0.5 * (mesh["start_x"][e].as_f64().unwrap() + mesh["end_x"][e].as_f64().unwrap())
-    };
-    let t = topic(&r, "/summary");
-    let mut seen = 0;
-    for e in [&t["max_abs"], &t["worst"], &t["first_over"]] {
-        let field = e["field"].as_str().expect("a field");
-        if let Some(rest) = field.strip_prefix("/summary.peaks[") {
-            assert_eq!(e["entry"], summary["peaks"][index(rest)]["series"], "{e}");
-        } else if let Some(rest) = field.strip_prefix("/summary.design_extremes[") {
-            let x = &summary["design_extremes"][index(rest)];
-            let name = format!(
-                "{} {} {}",
-                x["beam"].as_str().unwrap(),
-                x["quantity"].as_str().unwrap(),
-                x["kind"].as_str().unwrap()
-            );
-            assert_eq!(e["entry"].as_str(), Some(name.as_str()), "{e}");
-        } else if let Some(rest) = field.strip_prefix("/summary.design_envelope.") {
-            let (section, rest) = rest.split_once('.').unwrap();
-            let i = index(rest.rsplit_once('[').unwrap().1);
-            let (axis, m) = match section {
-                "floating_centres" => ("X", centre(i)),
-                "floating_points" => ("X", mesh["floating_points"][i].as_f64().unwrap()),
-                _ => ("x", mesh["landing_points"][i].as_f64().unwrap()),
-            };
-            assert_eq!(e["position"]["axis"], axis, "{e}");
-            assert_eq!(e["position"]["m"].as_f64(), Some(m), "{e}");
-            // The section's own positions are the same numbers.
-            let own = summary["design_envelope"][section]["x"][i]
-                .as_f64()
-                .unwrap();
-            assert!((own - m).abs() < 1e-9, "{e}: the section's x is {own}");
-        } else {
-            continue;
-        }
-        seen += 1;
-    }
-    assert!(seen > 0, "none of {t} in /summary's lists");
-    // The text names them as --json does.
-    let out = text(&diff(&a, &b, &["--topics", "summary"]));
-    for e in [&t["max_abs"], &t["worst"], &t["first_over"]] {
-        let field = e["field"].as_str().unwrap();
-        let named = match (e["entry"].as_str(), e["position"]["m"].as_f64()) {
-            (Some(entry), _) => format!("{field} ({entry})"),
-            (None, Some(_)) => format!("{field} ({} = ", e["position"]["axis"].as_str().unwrap()),
-            (None, None) => field.to_string(),
-        };
-        assert!(out.contains(&named), "{named} not in\n{out}");
-    }
 }

@@ -11,6 +11,7 @@ Examples:
   landing-fsi info paper.mcap                      # build, config, topics, how it ended
   landing-fsi reproduce paper.mcap -o again.mcap   # re-run from the archived config
   landing-fsi diff paper.mcap again.mcap --rtol 1e-9  # where, when, by how much two runs differ
+  landing-fsi diff new-build.mcap old-build.mcap --roundoff  # two builds: equal to round-off?
   landing-fsi verify paper.mcap                    # check every byte: CRCs, indexes, schemas
   landing-fsi sweep examples/sweep-gear-damping.json -o sweeps/damping
   landing-fsi check examples/car-running-7.1.json  # what a config implies
@@ -139,16 +140,32 @@ pub(crate) struct DiffArgs {
     pub(crate) a: PathBuf,
     /// The second archive (B), the reference: relative differences are on its values.
     pub(crate) b: PathBuf,
-    /// Relative tolerance: values differ when |a − b| > atol + rtol·|b| (default 0: exact).
+    /// Relative tolerance: values differ when |a − b| > atol + rtol·|b| +
+    /// peak_rtol·peak (default 0: exact).
     #[arg(long, value_name = "X", default_value_t = 0.0, value_parser = tolerance_value)]
     pub(crate) rtol: f64,
     /// Absolute tolerance (default 0: exact).
     #[arg(long, value_name = "X", default_value_t = 0.0, value_parser = tolerance_value)]
     pub(crate) atol: f64,
+    /// Tolerance on the field's peak: the peak is the largest |b| of the
+    /// field (a path without its trailing indices, e.g. `/pressure.total`)
+    /// over the messages compared (default 0; with --roundoff 1e-9).
+    #[arg(long, value_name = "X", value_parser = tolerance_value)]
+    pub(crate) peak_rtol: Option<f64>,
     /// A topic's own tolerance, TOPIC=RTOL or TOPIC=RTOL:ATOL (without ATOL
-    /// the topic keeps --atol); repeatable, e.g. `--tol /free_surface=1e-9`.
+    /// the topic keeps --atol; its peak tolerance is kept); repeatable,
+    /// e.g. `--tol /free_surface=1e-9`.
     #[arg(long = "tol", value_name = "TOPIC=RTOL[:ATOL]")]
     pub(crate) tol: Vec<String>,
+    /// A topic's own tolerance on the field's peak, TOPIC=PEAK_RTOL (its
+    /// rtol and atol are kept); repeatable, e.g. `--peak-tol /gear=1e-6`.
+    #[arg(long = "peak-tol", value_name = "TOPIC=PEAK_RTOL")]
+    pub(crate) peak_tol: Vec<String>,
+    /// Compare two builds of the solver: --peak-rtol 1e-9 on every topic
+    /// (the fast and dense water operators agree to 1e-9 of each peak);
+    /// the flags given beside it win for what they set.
+    #[arg(long)]
+    pub(crate) roundoff: bool,
     /// Compare only these topics, comma-separated, e.g. `gear,loads,summary`.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub(crate) topics: Option<Vec<String>>,

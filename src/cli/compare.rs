@@ -23,18 +23,30 @@ pub(crate) fn verify(archive: &Path, json: bool) -> ExitCode {
 }
 
 pub(crate) fn diff(args: DiffArgs) -> Result<ExitCode, Failure> {
-    use landing_fsi::tools::diff::{parse_topic, parse_topic_tolerance, DiffOptions, Tolerance};
+    use landing_fsi::tools::diff::{parse_topic, DiffOptions, Tolerance, ROUNDOFF_PEAK_RTOL};
+    let preset = if args.roundoff {
+        ROUNDOFF_PEAK_RTOL
+    } else {
+        0.0
+    };
     let mut options = DiffOptions {
         tolerance: Tolerance {
             rtol: args.rtol,
             atol: args.atol,
+            peak_rtol: args.peak_rtol.unwrap_or(preset),
         },
+        roundoff: args.roundoff,
         ..DiffOptions::default()
     };
     for spec in &args.tol {
-        let (topic, tol) = parse_topic_tolerance(spec, args.atol)
+        options
+            .set_topic_tolerance(spec)
             .map_err(|e| Failure::Input(format!("error: --tol {e}")))?;
-        options.per_topic.insert(topic, tol);
+    }
+    for spec in &args.peak_tol {
+        options
+            .set_topic_peak_tolerance(spec)
+            .map_err(|e| Failure::Input(format!("error: --peak-tol {e}")))?;
     }
     if let Some(names) = &args.topics {
         options.topics = Some(

@@ -248,6 +248,10 @@ pub struct StockEdit<'a> {
     pub drop_config: bool,
     /// Leave the /summary message out.
     pub drop_summary: bool,
+    /// Leave these topics out (channels and messages), the metadata kept.
+    pub drop_topics: Vec<&'a str>,
+    /// Attach this as config.json instead, with its SHA-256 in the metadata.
+    pub config: Option<Vec<u8>>,
     /// Change a message's header (by topic); called for every message.
     pub header: Option<&'a mut HeaderEdit<'a>>,
 }
@@ -275,6 +279,10 @@ pub fn rewrite_edited(
         let mut meta = mcap::read::metadata(bytes, m).unwrap();
         meta.metadata
             .insert("format_version".into(), version.into());
+        if let Some(c) = &edit.config {
+            meta.metadata
+                .insert("config_sha256".into(), landing_fsi::archive::sha256_hex(c));
+        }
         w.write_metadata(&meta).unwrap();
     }
     for a in summary
@@ -282,12 +290,18 @@ pub fn rewrite_edited(
         .iter()
         .filter(|a| !(edit.drop_config && a.name == "config.json"))
     {
-        w.attach(&mcap::read::attachment(bytes, a).unwrap())
-            .unwrap();
+        let mut a = mcap::read::attachment(bytes, a).unwrap();
+        if let (Some(c), "config.json") = (&edit.config, a.name.as_str()) {
+            a.data = c.clone().into();
+        }
+        w.attach(&a).unwrap();
     }
     let mut ids = BTreeMap::new();
     for m in mcap::MessageStream::new(bytes).unwrap() {
         let mut m = m.unwrap();
+        if edit.drop_topics.contains(&m.channel.topic.as_str()) {
+            continue;
+        }
         if let std::collections::btree_map::Entry::Vacant(slot) = ids.entry(m.channel.id) {
             let s = m.channel.schema.as_ref().unwrap();
             let mut data = s.data.to_vec();

@@ -8,6 +8,7 @@ use crate::tools::diff::report::DiffKind;
 use crate::tools::diff::report::Extreme;
 use crate::tools::diff::report::FormatChange;
 use crate::tools::diff::report::FormatKind;
+use crate::tools::diff::report::LeftOut;
 use crate::tools::diff::report::Location;
 use crate::tools::diff::report::Measure;
 use crate::tools::diff::report::Outcome;
@@ -57,6 +58,9 @@ pub(super) struct TopicState {
     pub(super) compared: u64,
     pub(super) only_in_a: Span,
     pub(super) only_in_b: Span,
+    pub(super) left_out_by_a: Span,
+    pub(super) left_out_by_b: Span,
+    pub(super) not_compared: Option<LeftOut>,
     pub(super) messages_over: u64,
     pub(super) values_compared: u64,
     pub(super) values_over: u64,
@@ -65,6 +69,9 @@ pub(super) struct TopicState {
     /// `/pressure.total`): peak and largest differences.
     pub(super) fields: Vec<FieldStats>,
     pub(super) field_ids: BTreeMap<String, usize>,
+    /// The fields' peaks (largest |b| over the messages compared), from
+    /// the first pass; empty without a tolerance on the peak.
+    pub(super) ref_peaks: BTreeMap<String, f64>,
     pub(super) first_over: Option<Location>,
     pub(super) shapes: BTreeMap<(String, usize, usize), (u64, f64)>,
     pub(super) changes: BTreeMap<String, ValueChange>,
@@ -93,12 +100,16 @@ impl TopicState {
             compared: 0,
             only_in_a: Span::default(),
             only_in_b: Span::default(),
+            left_out_by_a: Span::default(),
+            left_out_by_b: Span::default(),
+            not_compared: None,
             messages_over: 0,
             values_compared: 0,
             values_over: 0,
             max_abs: None,
             fields: Vec::new(),
             field_ids: BTreeMap::new(),
+            ref_peaks: BTreeMap::new(),
             first_over: None,
             shapes: BTreeMap::new(),
             changes: BTreeMap::new(),
@@ -169,6 +180,8 @@ impl TopicState {
         }
         let outcome = if !self.in_a && !self.in_b {
             Outcome::Absent
+        } else if self.not_compared.is_some() && !format_topic {
+            Outcome::NotCompared
         } else if self.messages_over > 0
             || (!format_topic
                 && (self.only_in_a.messages > 0
@@ -208,6 +221,9 @@ impl TopicState {
             compared: self.compared,
             only_in_a: self.only_in_a,
             only_in_b: self.only_in_b,
+            left_out_by_a: self.left_out_by_a,
+            left_out_by_b: self.left_out_by_b,
+            not_compared: self.not_compared,
             messages_over: self.messages_over,
             values_compared: self.values_compared,
             values_over: self.values_over,
@@ -228,6 +244,9 @@ impl TopicState {
 pub(super) struct FieldStats {
     /// max(|a|, |b|) over every value compared one by one.
     pub(super) peak: f64,
+    /// The largest |b| over the messages compared (the first pass's peak,
+    /// 0 without a tolerance on it): what `peak_rtol` multiplies.
+    pub(super) ref_peak: f64,
     pub(super) max_abs: Option<Extreme>,
     pub(super) max_excess: Option<Extreme>,
 }
@@ -405,9 +424,11 @@ impl<'v> Walker<'_, 'v> {
                 .count();
         let key = format_path(&self.state.topic, &self.segs[..keep]);
         let s = &mut *self.state;
+        let ref_peak = s.ref_peaks.get(&key).copied().unwrap_or(0.0);
         let id = *s.field_ids.entry(key).or_insert_with(|| {
             s.fields.push(FieldStats {
                 peak: 0.0,
+                ref_peak,
                 max_abs: None,
                 max_excess: None,
             });
@@ -448,18 +469,21 @@ impl<'v> Walker<'_, 'v> {
         if f.max_abs.as_ref().is_none_or(|m| d > m.value) {
             f.max_abs = Some(extreme(&s.topic, Measure::Absolute, d));
         }
+        let allowed = tol.allowed(b, f.ref_peak);
         if !tol.is_exact() {
-            let allowed = tol.atol + tol.rtol * b.abs();
             let excess = if allowed > 0.0 {
                 d / allowed
             } else {
                 f64::INFINITY
             };
             if f.max_excess.as_ref().is_none_or(|m| excess > m.value) {
-                f.max_excess = Some(extreme(&s.topic, Measure::Excess, excess));
+                f.max_excess = Some(Extreme {
+                    peak: (tol.peak_rtol > 0.0).then_some(f.ref_peak),
+                    ..extreme(&s.topic, Measure::Excess, excess)
+                });
             }
         }
-        if tol.exceeded(a, b) {
+        if d > allowed {
             s.values_over += 1;
             self.mark(DiffKind::Value, || num(a), || num(b));
         }

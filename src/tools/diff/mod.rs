@@ -1,15 +1,19 @@
 //! Comparing two run archives: where, when and by how much two runs differ.
 //!
 //! [`diff`] first checks that both files are finished landing-fsi archives
-//! ([`ArchiveReader::open`], which reads only the summary section), compares
-//! what the files say about the runs (build, every configuration key, the
-//! other metadata), then streams both files' messages side by side in time
-//! order ([`ArchiveStream`]) and compares the messages of each topic that
-//! share a log time. Memory is bounded by a chunk of each file and one
-//! step's messages, not by the length of the files.
+//! ([`crate::archive::ArchiveReader::open`], which reads only the summary
+//! section), compares what the files say about the runs (build, every
+//! configuration key, the other metadata), then streams both files'
+//! messages side by side in time order ([`ArchiveStream`]) and compares
+//! the messages of each topic that share a log time. Memory is bounded
+//! by a chunk of each file and one step's messages, not by the length of
+//! the files.
 //!
 //! Numbers compare under a [`Tolerance`]: values `a` (first file) and `b`
-//! (second) differ when |a − b| > atol + rtol·|b|. Messages are matched by
+//! (second) differ when |a − b| > atol + rtol·|b| + peak_rtol·peak, the
+//! peak being the field's largest |b| over the messages compared (see
+//! [`DiffOptions`]); with a tolerance on the peak a first pass over both
+//! files finds the peaks (`peaks.rs`). Messages are matched by
 //! log time (runs with different Δt are compared at their common times);
 //! the once-per-run `/summary` messages are matched with each other
 //! whatever their times. The fields `t` and `step` of the per-step topics
@@ -19,14 +23,19 @@
 //! changes. The [`Outcome`] is about what the runs computed: a number
 //! beyond the tolerance, a shape, value or field change, or a message only
 //! in one file makes the runs [`Outcome::Different`]. Build, configuration
-//! and other metadata differences are reported (and named in the verdict)
-//! but do not decide it: they say why results moved, and comparing builds
-//! or configurations is what the tool is for.
+//! (compared resolved by this build, `runs.rs`) and other metadata
+//! differences are reported (and named in the verdict) but do not decide
+//! it: they say why results moved, and comparing builds or configurations
+//! is what the tool is for. Neither do the topics and steps one file's
+//! archive options left out (its metadata's `topics` and `every`): they
+//! are reported as not compared ([`Outcome::NotCompared`],
+//! [`TopicDiff::left_out_by_a`]).
 //!
 //! Where the runs differ most ([`DiffReport::worst`], each topic's
 //! [`TopicDiff::worst`]): with a tolerance, the largest excess over it,
-//! |a − b| / (atol + rtol·|b|) — above 1 means beyond the tolerance, and
-//! when anything is beyond it a value within it is never named the worst.
+//! |a − b| / (atol + rtol·|b| + peak_rtol·peak) — above 1 means beyond
+//! the tolerance, and when anything is beyond it a value within it is
+//! never named the worst.
 //! Under exact comparison every difference is beyond the tolerance, and a
 //! relative difference against a value passing near zero would name noise:
 //! differences are ranked by |a − b| over the field's peak max(|a|, |b|)
@@ -37,34 +46,46 @@
 
 mod compare;
 mod options;
+mod peaks;
 mod positions;
 mod report;
+mod runs;
 #[cfg(test)]
 mod tests;
 mod text;
 mod walk;
 
 pub use options::{
-    parse_tolerance_value, parse_topic, parse_topic_tolerance, DiffOptions, Tolerance,
+    parse_tolerance_value, parse_topic, parse_topic_peak_tolerance, parse_topic_tolerance,
+    DiffOptions, Tolerance, ROUNDOFF_PEAK_RTOL,
 };
 pub use report::{
-    ConfigChange, DiffKind, DiffReport, Extreme, FormatChange, FormatKind, Location, Measure,
-    MetadataChange, Outcome, Position, RunSide, ShapeChange, Span, Times, TopicDiff, ValueChange,
+    ConfigChange, DiffKind, DiffReport, Extreme, FormatChange, FormatKind, LeftOut, Location,
+    Measure, MetadataChange, Outcome, Position, RunSide, ShapeChange, Span, Times, TopicDiff,
+    ValueChange,
 };
 
-use crate::archive::{ArchiveError, ArchiveReader, ArchiveStream, ArchivedMessage, Topic};
+use crate::archive::{ArchiveError, ArchiveStream, Topic};
 use crate::tools::diff::compare::compare_pairs;
 use crate::tools::diff::compare::state_of;
 use crate::tools::diff::compare::worst_of;
 use crate::tools::diff::compare::TopicState;
+use crate::tools::diff::peaks::reference_peaks;
+use crate::tools::diff::peaks::topic_of;
+use crate::tools::diff::peaks::Peaks;
 use crate::tools::diff::positions::summary_entry;
 use crate::tools::diff::positions::Positions;
+use crate::tools::diff::runs::compare_configs;
+use crate::tools::diff::runs::metadata_changes;
+use crate::tools::diff::runs::Archived;
+use crate::tools::diff::runs::Side;
+use crate::tools::diff::runs::BUILD_KEYS;
+use crate::tools::diff::runs::NOT_RUN_METADATA;
 use crate::tools::diff::text::verdict;
 use crate::tools::diff::walk::secs;
-use crate::tools::diff::walk::Source;
+use crate::tools::diff::walk::Merge;
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
-use std::fmt::Write as _;
 use std::io::Read;
 use std::path::Path;
 
@@ -75,141 +96,26 @@ use std::path::Path;
 pub fn diff(a: &Path, b: &Path, options: &DiffOptions) -> Result<DiffReport, ArchiveError> {
     let side_a = Side::open(a)?;
     let side_b = Side::open(b)?;
+    // A tolerance on the fields' peaks needs them before any value is
+    // compared: a first pass over both files finds them.
+    let peaks = if options.uses_peaks() {
+        let merge = Merge::new(ArchiveStream::open(a)?, ArchiveStream::open(b)?);
+        reference_peaks(merge, options)?
+    } else {
+        Peaks::new()
+    };
     let sa = ArchiveStream::open(a)?;
     let sb = ArchiveStream::open(b)?;
-    compare(side_a, side_b, sa, sb, options)
-}
-
-/// What a file says about its run, from its summary section.
-pub(super) struct Side {
-    pub(super) info: RunSide,
-    pub(super) metadata: BTreeMap<String, String>,
-    pub(super) config: Value,
-    pub(super) dt_ns: Option<u64>,
-}
-
-impl Side {
-    pub(super) fn open(path: &Path) -> Result<Side, ArchiveError> {
-        let r = ArchiveReader::open(path)?;
-        let json = r.config_json()?;
-        let config_hash_matches = r.metadata().get("config_sha256").map(String::as_str)
-            == Some(crate::archive::sha256_hex(&json).as_str());
-        let config: Value = serde_json::from_slice(&json)
-            .map_err(|e| ArchiveError::Corrupt(path.to_path_buf(), format!("config.json: {e}")))?;
-        let summary = r.run_summary()?;
-        let metadata = r.metadata().clone();
-        let get = |k: &str| metadata.get(k).cloned().unwrap_or_default();
-        let dt_ns = metadata.get("dt_ns").and_then(|v| v.parse().ok());
-        let dt = metadata
-            .get("dt")
-            .and_then(|v| v.parse().ok())
-            .or_else(|| config["time"]["step"].as_f64())
-            .unwrap_or(f64::NAN);
-        let mut topics: Vec<(u16, String)> = r
-            .summary()
-            .channels
-            .iter()
-            .map(|(id, c)| (*id, c.topic.clone()))
-            .collect();
-        topics.sort();
-        let field = |k: &str| summary.as_ref().and_then(|s| s.get(k).cloned());
-        let info = RunSide {
-            path: path.to_path_buf(),
-            bytes: r.bytes().len() as u64,
-            version: get("crate_version"),
-            format_version: r.format_version(),
-            commit: get("git_commit"),
-            dirty: get("git_dirty") == "true",
-            dt,
-            end: field("end").and_then(|v| v.as_str().map(str::to_string)),
-            steps_done: field("steps_done").and_then(|v| v.as_u64()),
-            steps_planned: field("steps_planned").and_then(|v| v.as_u64()),
-            config_hash_matches,
-            topics: topics.into_iter().map(|(_, t)| t).collect(),
-        };
-        Ok(Side {
-            info,
-            metadata,
-            config,
-            dt_ns,
-        })
-    }
-}
-
-/// Build entries of the metadata record.
-pub(super) const BUILD_KEYS: [&str; 5] = [
-    "crate_version",
-    "git_commit",
-    "git_dirty",
-    "rustc",
-    "target",
-];
-
-/// Metadata entries not compared as run metadata: the build (compared on
-/// its own) and what the config comparison already covers.
-pub(super) const NOT_RUN_METADATA: [&str; 2] = ["config_sha256", "format_version"];
-
-pub(super) fn metadata_changes<'k>(
-    a: &BTreeMap<String, String>,
-    b: &BTreeMap<String, String>,
-    keys: impl Iterator<Item = &'k String>,
-) -> Vec<MetadataChange> {
-    keys.filter_map(|k| {
-        let (x, y) = (a.get(k), b.get(k));
-        (x != y).then(|| MetadataChange {
-            key: k.clone(),
-            a: x.cloned(),
-            b: y.cloned(),
-        })
-    })
-    .collect()
-}
-
-/// Every leaf of the configurations whose value differs, by JSON path.
-pub(super) fn config_changes(a: &Value, b: &Value, path: &mut String, out: &mut Vec<ConfigChange>) {
-    match (a, b) {
-        (Value::Object(x), Value::Object(y)) => {
-            let keys: BTreeSet<&String> = x.keys().chain(y.keys()).collect();
-            for k in keys {
-                let len = path.len();
-                if !path.is_empty() {
-                    path.push('.');
-                }
-                path.push_str(k);
-                match (x.get(k), y.get(k)) {
-                    (Some(p), Some(q)) => config_changes(p, q, path, out),
-                    (p, q) => out.push(ConfigChange {
-                        key: path.clone(),
-                        a: p.cloned(),
-                        b: q.cloned(),
-                    }),
-                }
-                path.truncate(len);
-            }
-        }
-        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
-            for (i, (p, q)) in x.iter().zip(y).enumerate() {
-                let len = path.len();
-                let _ = write!(path, "[{i}]");
-                config_changes(p, q, path, out);
-                path.truncate(len);
-            }
-        }
-        _ if a == b => {}
-        _ => out.push(ConfigChange {
-            key: path.clone(),
-            a: Some(a.clone()),
-            b: Some(b.clone()),
-        }),
-    }
+    compare(side_a, side_b, sa, sb, &peaks, options)
 }
 
 /// Compare two opened files: their run facts, then their message streams.
-pub(super) fn compare<R: Read, S: Read>(
+fn compare<R: Read, S: Read>(
     a: Side,
     b: Side,
     stream_a: ArchiveStream<R>,
     stream_b: ArchiveStream<S>,
+    peaks: &Peaks,
     options: &DiffOptions,
 ) -> Result<DiffReport, ArchiveError> {
     let build_keys: Vec<String> = BUILD_KEYS.iter().map(|k| k.to_string()).collect();
@@ -221,8 +127,8 @@ pub(super) fn compare<R: Read, S: Read>(
         .filter(|k| !BUILD_KEYS.contains(&k.as_str()) && !NOT_RUN_METADATA.contains(&k.as_str()))
         .collect();
     let metadata = metadata_changes(&a.metadata, &b.metadata, other.into_iter());
-    let mut config = Vec::new();
-    config_changes(&a.config, &b.config, &mut String::new(), &mut config);
+    let (config, config_resolved, config_note) = compare_configs(&a, &b);
+    let (arch_a, arch_b) = (Archived::of(&a, "A"), Archived::of(&b, "B"));
 
     // Topics: every one in either file (or the selection), channel order.
     let in_a: BTreeSet<&str> = a.info.topics.iter().map(String::as_str).collect();
@@ -246,92 +152,78 @@ pub(super) fn compare<R: Read, S: Read>(
     let mut states: BTreeMap<String, TopicState> = names
         .iter()
         .map(|n| {
-            (
-                n.clone(),
-                TopicState::new(
-                    n,
-                    in_a.contains(n.as_str()),
-                    in_b.contains(n.as_str()),
-                    options.tolerance_for(n),
-                    versions,
-                ),
-            )
+            let (ia, ib) = (in_a.contains(n.as_str()), in_b.contains(n.as_str()));
+            let mut s = TopicState::new(n, ia, ib, options.tolerance_for(n), versions);
+            s.not_compared = match (ia, ib) {
+                (false, true) => arch_a.left_out_topic(n),
+                (true, false) => arch_b.left_out_topic(n),
+                _ => None,
+            };
+            (n.clone(), s)
         })
         .collect();
+    for (field, &peak) in peaks {
+        if let Some(s) = states.get_mut(topic_of(field)) {
+            s.ref_peaks.insert(field.clone(), peak);
+        }
+    }
+    let per_step: BTreeSet<String> = Topic::per_step().map(Topic::path).collect();
 
     let paths = (a.info.path.as_path(), b.info.path.as_path());
     let mut times = Times {
         dt_differs: a.dt_ns != b.dt_ns,
         ..Times::default()
     };
-    let mut sa = Source::new(stream_a);
-    let mut sb = Source::new(stream_b);
-    let (mut ga, mut gb): (Vec<ArchivedMessage>, Vec<ArchivedMessage>) = (Vec::new(), Vec::new());
-    let mut used: Vec<bool> = Vec::new();
-    let mut pairs: Vec<(usize, usize)> = Vec::new();
-    loop {
-        let ta = sa.peek_time(options)?;
-        let tb = sb.peek_time(options)?;
-        let t = match (ta, tb) {
-            (None, None) => break,
-            (Some(x), None) => x,
-            (None, Some(y)) => y,
-            (Some(x), Some(y)) => x.min(y),
-        };
-        ga.clear();
-        gb.clear();
-        if ta == Some(t) {
-            sa.take_group(t, &mut ga, options)?;
-        }
-        if tb == Some(t) {
-            sb.take_group(t, &mut gb, options)?;
-        }
+    let mut merge = Merge::new(stream_a, stream_b);
+    while let Some(t) = merge.next(options)? {
         let ts = secs(t);
-        match (ga.is_empty(), gb.is_empty()) {
+        // A message without a partner: left out by the other file's
+        // options (its topic, or its --every on a per-step topic), else
+        // only in this file.
+        let mut counted = false;
+        for &i in &merge.only_a {
+            let topic = &merge.ga[i].topic;
+            let s = state_of(&mut states, topic, &in_a, &in_b, options);
+            if s.not_compared.is_some() || (per_step.contains(topic) && arch_b.skipped(t)) {
+                s.left_out_by_b.add(ts);
+            } else {
+                s.only_in_a.add(ts);
+                counted = true;
+            }
+        }
+        for &j in &merge.only_b {
+            let topic = &merge.gb[j].topic;
+            let s = state_of(&mut states, topic, &in_a, &in_b, options);
+            if s.not_compared.is_some() || (per_step.contains(topic) && arch_a.skipped(t)) {
+                s.left_out_by_a.add(ts);
+            } else {
+                s.only_in_b.add(ts);
+                counted = true;
+            }
+        }
+        match (merge.ga.is_empty(), merge.gb.is_empty()) {
             (false, false) => {
                 times.common += 1;
                 times.first_common.get_or_insert(ts);
                 times.last_common = Some(ts);
             }
+            (false, true) if !counted => times.left_out_by_b += 1,
             (false, true) => times.only_in_a += 1,
+            _ if !counted => times.left_out_by_a += 1,
             _ => times.only_in_b += 1,
-        }
-        used.clear();
-        used.resize(gb.len(), false);
-        pairs.clear();
-        for (i, ma) in ga.iter().enumerate() {
-            let partner = gb
-                .iter()
-                .enumerate()
-                .position(|(j, mb)| !used[j] && mb.topic == ma.topic);
-            match partner {
-                Some(j) => {
-                    used[j] = true;
-                    pairs.push((i, j));
-                }
-                None => state_of(&mut states, &ma.topic, &in_a, &in_b, options)
-                    .only_in_a
-                    .add(ts),
-            }
-        }
-        for (j, mb) in gb.iter().enumerate() {
-            if !used[j] {
-                state_of(&mut states, &mb.topic, &in_a, &in_b, options)
-                    .only_in_b
-                    .add(ts);
-            }
         }
         compare_pairs(
             t,
-            &ga,
-            &gb,
-            &pairs,
+            &merge.ga,
+            &merge.gb,
+            &merge.pairs,
             &mut states,
             paths,
             (&in_a, &in_b),
             options,
         )?;
     }
+    let (sa, sb) = (&mut merge.a, &mut merge.b);
     // The once-per-run /summary: matched whatever its time.
     match (sa.summary.take(), sb.summary.take()) {
         (Some(x), Some(y)) => compare_pairs(
@@ -410,6 +302,8 @@ pub(super) fn compare<R: Read, S: Read>(
         b: b.info,
         build,
         config,
+        config_resolved,
+        config_note,
         metadata,
         tolerance: options.tolerance,
         topic_tolerances: options
@@ -417,6 +311,7 @@ pub(super) fn compare<R: Read, S: Read>(
             .iter()
             .map(|(t, tol)| (t.path(), *tol))
             .collect(),
+        roundoff: options.roundoff,
         times,
         topics,
         format_changes,

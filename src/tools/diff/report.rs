@@ -20,6 +20,10 @@ pub enum Outcome {
     Different,
     /// A selected topic in neither file: nothing to compare.
     Absent,
+    /// A topic in one file only because the other's archive options left
+    /// it out (`--topics`, `--no-free-surface`): not compared, and not a
+    /// difference (see [`TopicDiff::not_compared`]).
+    NotCompared,
 }
 
 /// One file of the comparison.
@@ -39,6 +43,8 @@ pub struct RunSide {
     pub dirty: bool,
     /// Δt (s).
     pub dt: f64,
+    /// Every how many steps it archived (metadata `every`; 1 if unstated).
+    pub every: u64,
     /// How the run ended (`completed`, `interrupted`, `diverged`), from /summary.
     pub end: Option<String>,
     /// Steps done, from /summary.
@@ -98,8 +104,9 @@ impl Span {
 pub enum Measure {
     /// |a − b|, in the field's unit.
     Absolute,
-    /// The excess over the tolerance, |a − b| / (atol + rtol·|b|): above 1
-    /// the values differ beyond the tolerance, at or below 1 they do not.
+    /// The excess over the tolerance, |a − b| / (atol + rtol·|b| +
+    /// peak_rtol·peak): above 1 the values differ beyond the tolerance, at
+    /// or below 1 they do not.
     Excess,
     /// Exact comparison: |a − b| divided by the field's peak max(|a|, |b|)
     /// over the messages compared value by value, so that a difference on a
@@ -160,7 +167,10 @@ pub struct Extreme {
     pub a: f64,
     /// Value in the second file.
     pub b: f64,
-    /// For [`Measure::PeakScaled`]: the field's peak max(|a|, |b|).
+    /// For [`Measure::PeakScaled`]: the field's peak max(|a|, |b|) over
+    /// the messages compared value by value. For [`Measure::Excess`] under
+    /// a tolerance on the peak (`peak_rtol` > 0): the field's peak, the
+    /// largest |b| over the messages compared.
     pub peak: Option<f64>,
 }
 
@@ -307,6 +317,17 @@ pub struct ValueChange {
     pub b: Value,
 }
 
+/// Why a topic in one file only is not compared: the other file's archive
+/// options (its metadata's `topics`) left it out.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct LeftOut {
+    /// The file whose options left it out: `A` or `B`.
+    pub side: String,
+    /// Those options, as `run` takes them: `--no-free-surface`, or
+    /// `--topics LIST` with the topics that file archived.
+    pub options: String,
+}
+
 /// How one topic compares.
 #[derive(Debug, Clone, Serialize)]
 pub struct TopicDiff {
@@ -324,6 +345,15 @@ pub struct TopicDiff {
     pub only_in_a: Span,
     /// Messages only in the second file.
     pub only_in_b: Span,
+    /// The second file's messages the first file's archive options left
+    /// out (a whole topic, [`TopicDiff::not_compared`], or the steps its
+    /// `--every` skips): not compared, not differences, not in `only_in_b`.
+    pub left_out_by_a: Span,
+    /// The first file's messages the second file's options left out.
+    pub left_out_by_b: Span,
+    /// The topic is in one file only because the other's options left it
+    /// out: not compared (outcome [`Outcome::NotCompared`]).
+    pub not_compared: Option<LeftOut>,
     /// Compared pairs with at least one difference beyond the tolerance.
     pub messages_over: u64,
     /// Numbers compared one by one (a pair of messages with the same text
@@ -371,8 +401,14 @@ pub struct Times {
     pub common: u64,
     /// Distinct log times with messages only in the first file.
     pub only_in_a: u64,
-    /// Distinct log times with messages only in the second file.
+    /// Distinct log times with messages only in the second file (not
+    /// counting those in `left_out_by_a`).
     pub only_in_b: u64,
+    /// Distinct log times with messages only in the second file that the
+    /// first file's `--every` skips (its run reached them): not compared.
+    pub left_out_by_a: u64,
+    /// The same for the second file's `--every`.
+    pub left_out_by_b: u64,
     /// First common log time (s).
     pub first_common: Option<f64>,
     /// Last common log time (s).
@@ -390,14 +426,25 @@ pub struct DiffReport {
     pub b: RunSide,
     /// Build entries that differ (version, commit, dirty, rustc, target).
     pub build: Vec<MetadataChange>,
-    /// Configuration keys whose values differ.
+    /// Configuration keys whose values differ, between the configurations
+    /// resolved by this build ([`crate::plan::resolve`]: a default written
+    /// out by one build and left out by another is no difference), or as
+    /// written when one does not parse with this build (`config_resolved`
+    /// false, `config_note` says why).
     pub config: Vec<ConfigChange>,
+    /// Whether `config` compares the resolved configurations.
+    pub config_resolved: bool,
+    /// Why the configurations are compared as written, if they are.
+    pub config_note: Option<String>,
     /// Other metadata entries that differ (archive options, sizes).
     pub metadata: Vec<MetadataChange>,
     /// The default tolerance.
     pub tolerance: Tolerance,
     /// Per-topic overrides.
     pub topic_tolerances: BTreeMap<String, Tolerance>,
+    /// Whether the `--roundoff` preset was asked for (peak_rtol 1e-9 on
+    /// every topic, under what the explicit flags set).
+    pub roundoff: bool,
     /// Log times compared.
     pub times: Times,
     /// Per topic, in channel order.

@@ -1,7 +1,9 @@
 //! The comparison's own tests.
 
 use super::*;
+use crate::tools::diff::peaks::message_peaks;
 use crate::tools::diff::report::place;
+use crate::tools::diff::runs::resolve;
 use crate::tools::diff::text::{describe, TimeFormat};
 use serde_json::json;
 
@@ -52,6 +54,7 @@ fn a_value_within_the_tolerance_is_never_the_worst() {
     let tol = Tolerance {
         rtol: 0.05,
         atol: 10.0,
+        peak_rtol: 0.0,
     };
     let mut s = TopicState::new("/gear", true, true, tol, (3, 3));
     gear(&mut s, 1, (1.0e5, 4.08), (1.0e5, 0.084));
@@ -93,6 +96,7 @@ fn the_report_worst_is_over_its_tolerance() {
         Tolerance {
             rtol: 0.0,
             atol: 10.0,
+            peak_rtol: 0.0,
         },
         (3, 3),
     );
@@ -326,4 +330,141 @@ fn a_topic_a_version_added_is_a_format_change() {
         Outcome::Different,
         "only in the older file"
     );
+}
+
+/// A tolerance on the field's peak: atol + rtol·|b| + peak_rtol·peak.
+/// With peak_rtol 1e-3, the damper's 0.09 N on a value near zero is within
+/// 1e-3 of the damper's peak 5 kN (excess 0.0179), though it is 1.5e4 of
+/// the value itself; the spring's 200 N is twice 1e-3 of its peak 1e5 N:
+/// it is over, the worst, with its peak reported.
+#[test]
+fn a_peak_tolerance_allows_a_fraction_of_the_fields_peak() {
+    let tol = Tolerance {
+        peak_rtol: 1e-3,
+        ..Tolerance::default()
+    };
+    assert!(!tol.is_exact());
+    assert_eq!(
+        Tolerance {
+            rtol: 1e-2,
+            atol: 3.0,
+            peak_rtol: 1e-3
+        }
+        .allowed(-100.0, 2000.0),
+        3.0 + 1.0 + 2.0
+    );
+    let mut s = TopicState::new("/gear", true, true, tol, (3, 3));
+    s.ref_peaks = [
+        ("/gear.spring".into(), 1.0e5),
+        ("/gear.damper".into(), 5000.0),
+    ]
+    .into();
+    gear(&mut s, 1, (1.0e5 + 200.0, -0.0897), (1.0e5, -5.9e-6));
+    gear(&mut s, 2, (2.0e4, 5000.0), (2.0e4, 5000.0));
+    let d = s.finish();
+    assert_eq!(d.values_over, 1);
+    assert_eq!(d.outcome, Outcome::Different);
+    let w = d.worst.clone().expect("a worst");
+    assert_eq!(w.measure, Measure::Excess);
+    assert_eq!(w.field, "/gear.spring");
+    assert_eq!(w.peak, Some(1.0e5));
+    assert!((w.value - 2.0).abs() < 1e-12, "{}", w.value);
+    assert_eq!(d.first_over.expect("over").field, "/gear.spring");
+    assert!(describe(&w, TimeFormat(Some(3))).contains("the field's peak |b| 1.0000e5"));
+
+    // The damper alone: within, named the largest with its excess.
+    let mut s = TopicState::new("/gear", true, true, tol, (3, 3));
+    s.ref_peaks = [
+        ("/gear.spring".into(), 1.0e5),
+        ("/gear.damper".into(), 5000.0),
+    ]
+    .into();
+    gear(&mut s, 1, (1.0e5, -0.0897), (1.0e5, -5.9e-6));
+    let d = s.finish();
+    assert_eq!((d.values_over, d.outcome), (0, Outcome::Equal));
+    let w = d.worst.expect("largest");
+    assert_eq!(w.field, "/gear.damper");
+    assert!(
+        (w.value - (0.0897 - 5.9e-6) / 5.0).abs() < 1e-12,
+        "{}",
+        w.value
+    );
+}
+
+/// The first pass's fields are the comparison's: a path without its
+/// trailing indices (`/gear.unit_force` for every unit, `/gear.nested.x`
+/// for an array of arrays), an inner index kept (`/summary.peaks[1].value`),
+/// `t` and `step` of the per-step topics left out; the peak is the largest
+/// |b|. Every field the comparison creates finds its peak under its key.
+#[test]
+fn peaks_are_per_field_as_the_comparison_names_fields() {
+    let mut peaks = Peaks::new();
+    let mut path = String::new();
+    let b = json!({"t": 9.0, "step": 30, "spring": -2.0, "unit_force": [1.0, -7.0],
+                   "nested": {"x": [[1.0, -9.0], [2.0]]}});
+    message_peaks("/gear", &b, &mut path, &mut peaks);
+    let b2 = json!({"t": 9.5, "step": 31, "spring": 3.0, "unit_force": [0.5, 0.0],
+                    "nested": {"x": [[0.0], []]}});
+    message_peaks("/gear", &b2, &mut path, &mut peaks);
+    let expect: Peaks = [
+        ("/gear.nested.x".to_string(), 9.0),
+        ("/gear.spring".to_string(), 3.0),
+        ("/gear.unit_force".to_string(), 7.0),
+    ]
+    .into();
+    assert_eq!(peaks, expect);
+    let mut s = TopicState::new(
+        "/gear",
+        true,
+        true,
+        Tolerance {
+            peak_rtol: 1e-9,
+            ..Tolerance::default()
+        },
+        (3, 3),
+    );
+    s.ref_peaks = peaks.clone();
+    let a = json!({"t": 9.0, "step": 30, "spring": -2.5, "unit_force": [1.5, -7.5],
+                   "nested": {"x": [[1.5, -9.5], [2.5]]}});
+    s.compare(0, &a, &b);
+    assert_eq!(s.field_ids.len(), 3);
+    for (key, &id) in &s.field_ids {
+        assert_eq!(s.fields[id].ref_peak, peaks[key], "{key}");
+    }
+
+    let mut peaks = Peaks::new();
+    let summary = json!({"steps_done": 50, "t": 0.25,
+                         "peaks": [{"series": "a", "value": 3.0}, {"series": "b", "value": -4.0}]});
+    message_peaks("/summary", &summary, &mut path, &mut peaks);
+    let expect: Peaks = [
+        ("/summary.peaks[0].value".to_string(), 3.0),
+        ("/summary.peaks[1].value".to_string(), 4.0),
+        ("/summary.steps_done".to_string(), 50.0),
+        ("/summary.t".to_string(), 0.25),
+    ]
+    .into();
+    assert_eq!(peaks, expect);
+    assert_eq!(topic_of("/summary.peaks[1].value"), "/summary");
+    assert_eq!(topic_of("/gear"), "/gear");
+}
+
+/// Configurations are resolved by this build before they are compared: a
+/// default left out (`time.scheme`, the operator, the kernel length) is
+/// the value written out; a field this build does not know is refused
+/// with its path, and the comparison falls back to the text as written.
+#[test]
+fn configurations_resolve_before_they_compare() {
+    let full = serde_json::to_value(crate::plan::resolve(crate::plan::paper()).unwrap()).unwrap();
+    let mut sparse = serde_json::to_value(crate::plan::written(
+        &crate::plan::resolve(crate::plan::paper()).unwrap(),
+    ))
+    .unwrap();
+    sparse["time"].as_object_mut().unwrap().remove("scheme");
+    assert_ne!(full, sparse);
+    let text = |v: &Value| serde_json::to_vec(v).unwrap();
+    assert_eq!(resolve(&text(&full)), resolve(&text(&sparse)));
+    let mut future = full.clone();
+    future["water"]["future_field"] = json!(1.0);
+    let e = resolve(&text(&future)).expect_err("an unknown field");
+    assert!(e.contains("future_field"), "{e}");
 }

@@ -45,13 +45,50 @@ pub(super) fn verdict(r: &DiffReport) -> String {
     let topics = r
         .topics
         .iter()
-        .filter(|t| t.outcome != Outcome::Absent)
+        .filter(|t| !matches!(t.outcome, Outcome::Absent | Outcome::NotCompared))
         .count() as u64;
     let mut context: Vec<String> = Vec::new();
+    if r.roundoff {
+        context.push(format!(
+            "--roundoff: {} of each field's peak",
+            fmt_tol(r.tolerance.peak_rtol)
+        ));
+    }
+    for t in &r.topics {
+        if let (Some(l), Outcome::NotCompared) = (&t.not_compared, t.outcome) {
+            context.push(format!(
+                "{} not compared: left out by {}'s options ({})",
+                t.topic, l.side, l.options
+            ));
+        }
+    }
+    for (n, by, name, other) in [
+        (r.times.left_out_by_a, &r.a, "A", "B"),
+        (r.times.left_out_by_b, &r.b, "B", "A"),
+    ] {
+        if n > 0 {
+            context.push(format!(
+                "{} of {other}'s not compared: left out by {name}'s options (--every {})",
+                plural(n, "log time", "log times"),
+                by.every
+            ));
+        }
+    }
+    let summary_differs = r
+        .topics
+        .iter()
+        .any(|t| t.topic == "/summary" && t.outcome == Outcome::Different);
+    if r.a.every != r.b.every && summary_differs {
+        context.push(
+            "/summary's peaks and envelopes are over each file's archived steps, and --every differs"
+                .into(),
+        );
+    }
     if !r.config.is_empty() {
         context.push(format!(
-            "the configs differ in {}",
-            plural(r.config.len() as u64, "key", "keys")
+            "the configs differ in {}{}",
+            plural(r.config.len() as u64, "key", "keys"),
+            if r.config_resolved { "" } else { " as written" }
         ));
     }
     if !r.build.is_empty() {
@@ -75,7 +112,7 @@ pub(super) fn verdict(r: &DiffReport) -> String {
         format!(" ({})", context.join("; "))
     };
     match r.outcome {
-        Outcome::Identical | Outcome::Absent if compared == 0 => {
+        Outcome::Identical | Outcome::Absent | Outcome::NotCompared if compared == 0 => {
             let absent: Vec<&str> = r
                 .topics
                 .iter()
@@ -88,7 +125,7 @@ pub(super) fn verdict(r: &DiffReport) -> String {
             }
             s + &builds
         }
-        Outcome::Identical | Outcome::Absent => format!(
+        Outcome::Identical | Outcome::Absent | Outcome::NotCompared => format!(
             "identical: {} on {} compared, every value equal{builds}",
             plural(compared, "message", "messages"),
             plural(topics, "topic", "topics"),
@@ -137,7 +174,7 @@ pub(super) fn verdict(r: &DiffReport) -> String {
             let one_sided: Vec<String> = r
                 .topics
                 .iter()
-                .filter(|t| t.in_a != t.in_b && !t.format_topic())
+                .filter(|t| t.in_a != t.in_b && !t.format_topic() && t.not_compared.is_none())
                 .map(|t| format!("{} only in {}", t.topic, if t.in_a { "A" } else { "B" }))
                 .collect();
             why.extend(one_sided);
@@ -170,6 +207,11 @@ pub(super) fn verdict(r: &DiffReport) -> String {
     }
 }
 
+/// A tolerance as given: `1e-9`.
+pub(super) fn fmt_tol(v: f64) -> String {
+    format!("{v:e}")
+}
+
 pub(super) fn fmt_rel(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.3e}")
@@ -183,7 +225,13 @@ pub(super) fn describe(e: &Extreme, tf: TimeFormat) -> String {
     let d = (e.a - e.b).abs();
     let how = match e.measure {
         Measure::Absolute => String::new(),
-        Measure::Excess => format!(", {} × its tolerance", fmt_rel(e.value)),
+        Measure::Excess => match e.peak {
+            Some(p) => format!(
+                ", {} × its tolerance (the field's peak |b| {p:.4e})",
+                fmt_rel(e.value)
+            ),
+            None => format!(", {} × its tolerance", fmt_rel(e.value)),
+        },
         Measure::PeakScaled => format!(
             ", {} of the field's peak {:.4e} (exact comparison: ranked by |a − b| / peak)",
             fmt_rel(e.value),
@@ -255,6 +303,9 @@ impl fmt::Display for DiffReport {
                 )?;
             }
         }
+        if let Some(note) = &self.config_note {
+            writeln!(f, "config    {note}")?;
+        }
         if self.config.is_empty() {
             writeln!(f, "config    same")?;
         } else {
@@ -304,6 +355,9 @@ impl fmt::Display for DiffReport {
         if self.tolerance.is_exact() {
             write!(f, " (rtol 0, atol 0)")?;
         }
+        if self.roundoff {
+            write!(f, " (--roundoff: two builds of the solver)")?;
+        }
         for (t, tol) in &self.topic_tolerances {
             write!(f, "; {t}: {tol}")?;
         }
@@ -322,9 +376,23 @@ impl fmt::Display for DiffReport {
         if let (Some(x), Some(y)) = (t.first_common, t.last_common) {
             write!(f, " (t = {} … {} s)", tf.t(x), tf.t(y))?;
         }
-        writeln!(f, "; {} only in A, {} only in B", t.only_in_a, t.only_in_b)?;
+        write!(f, "; {} only in A, {} only in B", t.only_in_a, t.only_in_b)?;
+        for (n, by, name, other) in [
+            (t.left_out_by_a, &self.a, "A", "B"),
+            (t.left_out_by_b, &self.b, "B", "A"),
+        ] {
+            if n > 0 {
+                write!(
+                    f,
+                    "; {n} of {other}'s not compared (left out by {name}'s options: --every {})",
+                    by.every
+                )?;
+            }
+        }
+        writeln!(f)?;
+        let every = (self.a.every, self.b.every);
         for td in &self.topics {
-            write_topic(f, td, tf)?;
+            write_topic(f, td, tf, every)?;
         }
         writeln!(f, "verdict   {}", self.verdict)
     }
@@ -334,8 +402,23 @@ pub(super) fn write_topic(
     f: &mut fmt::Formatter<'_>,
     t: &TopicDiff,
     tf: TimeFormat,
+    every: (u64, u64),
 ) -> fmt::Result {
     write!(f, "{:<16}", t.topic)?;
+    if let (Some(l), Outcome::NotCompared) = (&t.not_compared, t.outcome) {
+        let (n, other) = if t.in_a {
+            (t.left_out_by_b.messages, "A")
+        } else {
+            (t.left_out_by_a.messages, "B")
+        };
+        return writeln!(
+            f,
+            " only in {other}: not compared (left out by {}'s options: {}; {})",
+            l.side,
+            l.options,
+            plural(n, "message", "messages")
+        );
+    }
     if t.format_topic() && t.messages_over == 0 {
         return writeln!(
             f,
@@ -356,6 +439,18 @@ pub(super) fn write_topic(
             if let (Some(x), Some(y)) = (s.first, s.last) {
                 write!(f, " (t = {} … {} s)", tf.t(x), tf.t(y))?;
             }
+        }
+    }
+    for (s, by, n, other) in [
+        (&t.left_out_by_a, "A", every.0, "B"),
+        (&t.left_out_by_b, "B", every.1, "A"),
+    ] {
+        if s.messages > 0 {
+            write!(
+                f,
+                ", {} of {other}'s not compared (left out by {by}'s options: --every {n})",
+                s.messages
+            )?;
         }
     }
     match t.outcome {

@@ -78,3 +78,78 @@ impl<R: Read> Source<R> {
         Ok(())
     }
 }
+
+/// Both files' messages side by side in time order: at each log time
+/// either file has, both files' messages at that time (`ga`, `gb`), paired
+/// by topic in order (`pairs`), and those without a partner (`only_a`,
+/// `only_b`, indices into `ga` and `gb`).
+pub(super) struct Merge<R: Read, S: Read> {
+    pub(super) a: Source<R>,
+    pub(super) b: Source<S>,
+    pub(super) ga: Vec<ArchivedMessage>,
+    pub(super) gb: Vec<ArchivedMessage>,
+    pub(super) pairs: Vec<(usize, usize)>,
+    pub(super) only_a: Vec<usize>,
+    pub(super) only_b: Vec<usize>,
+    used: Vec<bool>,
+}
+
+impl<R: Read, S: Read> Merge<R, S> {
+    pub(super) fn new(a: ArchiveStream<R>, b: ArchiveStream<S>) -> Self {
+        Merge {
+            a: Source::new(a),
+            b: Source::new(b),
+            ga: Vec::new(),
+            gb: Vec::new(),
+            pairs: Vec::new(),
+            only_a: Vec::new(),
+            only_b: Vec::new(),
+            used: Vec::new(),
+        }
+    }
+
+    /// The next log time either file has, with its groups and pairs; `None`
+    /// at the end of both (their /summary messages are then in
+    /// `a.summary` and `b.summary`).
+    pub(super) fn next(&mut self, options: &DiffOptions) -> Result<Option<u64>, ArchiveError> {
+        let ta = self.a.peek_time(options)?;
+        let tb = self.b.peek_time(options)?;
+        let t = match (ta, tb) {
+            (None, None) => return Ok(None),
+            (Some(x), None) => x,
+            (None, Some(y)) => y,
+            (Some(x), Some(y)) => x.min(y),
+        };
+        self.ga.clear();
+        self.gb.clear();
+        if ta == Some(t) {
+            self.a.take_group(t, &mut self.ga, options)?;
+        }
+        if tb == Some(t) {
+            self.b.take_group(t, &mut self.gb, options)?;
+        }
+        self.used.clear();
+        self.used.resize(self.gb.len(), false);
+        self.pairs.clear();
+        self.only_a.clear();
+        self.only_b.clear();
+        for (i, ma) in self.ga.iter().enumerate() {
+            let used = &self.used;
+            let partner = self
+                .gb
+                .iter()
+                .enumerate()
+                .position(|(j, mb)| !used[j] && mb.topic == ma.topic);
+            match partner {
+                Some(j) => {
+                    self.used[j] = true;
+                    self.pairs.push((i, j));
+                }
+                None => self.only_a.push(i),
+            }
+        }
+        self.only_b
+            .extend((0..self.gb.len()).filter(|&j| !self.used[j]));
+        Ok(Some(t))
+    }
+}
