@@ -447,9 +447,10 @@ fn doubled_interface_elements_are_a_shape_change() {
 #[test]
 fn an_interrupted_run_against_a_complete_one() {
     let mut c = small();
-    c.time.end = 300.0; // 60 000 steps: seconds, not milliseconds
-                        // The default kernel length: with the paper's R0 = 1 m this short
-                        // surface grows a spurious mode (D11) that bottoms the gear at 48 s.
+    // 60 000 steps: seconds, not milliseconds. The default kernel length:
+    // with the paper's R0 = 1 m this short surface grows a spurious mode
+    // (D11) that bottoms the gear at 48 s.
+    c.time.end = 300.0;
     c.water.log_kernel_length = None;
     let cfg = write_config(&c, "int.json");
     let (a, b) = (temp("int-a.mcap"), temp("int-b.mcap"));
