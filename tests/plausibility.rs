@@ -164,3 +164,54 @@ fn a_mistyped_density_is_named() {
     let e = refusal(c);
     assert!(e.contains("floating_beam.draft"), "{e}");
 }
+
+/// `info` says what its extremes are (issue 29, item 5): one taken at t = 0
+/// is marked as the initial state, and the landing beam's w is labelled as
+/// its whole displacement, rigid-body heave and pitch included.
+#[test]
+fn info_marks_initial_state_extremes_and_rigid_body_motion() {
+    let mut c = landing_fsi::plan::paper();
+    c.water.free_surface_elements_per_side = 100;
+    c.time.end = 0.1;
+    c.gear_contact = landing_fsi::config::GearContact::Unilateral;
+    c.touchdown.pitch = 0.05;
+    let dir = common::temp_path("plausibility", "info");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = dir.join("pitch.json");
+    std::fs::write(
+        &cfg,
+        serde_json::to_string(&landing_fsi::plan::written(&c)).unwrap(),
+    )
+    .unwrap();
+    let archive = dir.join("pitch.mcap");
+    let run = common::bin()
+        .args([
+            "run",
+            cfg.to_str().unwrap(),
+            "-o",
+            archive.to_str().unwrap(),
+            "--force",
+            "-q",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let out = common::bin().arg("info").arg(&archive).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let landing_w = text
+        .lines()
+        .find(|l| l.contains("landing") && l.contains(" w "))
+        .expect(&text);
+    assert!(
+        landing_w.contains("t = 0.000 s (the initial state)"),
+        "{landing_w}"
+    );
+    assert!(
+        text.contains("rigid-body heave and pitch included"),
+        "{text}"
+    );
+}

@@ -66,11 +66,13 @@ pub(crate) fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
                 println!("peaks     (largest magnitude, paper scales)");
             }
             for p in peaks {
+                let t = p["t"].as_f64().unwrap_or(f64::NAN);
                 println!(
-                    "  {:<24} {:>12.5} at t = {} s",
+                    "  {:<24} {:>12.5} at t = {} s{}",
                     p["series"].as_str().unwrap_or("?"),
                     p["value"].as_f64().unwrap_or(f64::NAN),
-                    time_of(p["t"].as_f64().unwrap_or(f64::NAN), dt)
+                    time_of(t, dt),
+                    initial(t)
                 );
             }
         }
@@ -300,6 +302,16 @@ pub(crate) fn print_unit_envelopes(summary: &serde_json::Value, dt: f64) {
     }
 }
 
+/// " (the initial state)" for a value taken at t = 0: a peak or extreme
+/// there is the start, not the landing's response.
+fn initial(t: f64) -> &'static str {
+    if t == 0.0 {
+        " (the initial state)"
+    } else {
+        ""
+    }
+}
+
 pub(crate) fn print_design_extremes(summary: &serde_json::Value, dt: f64) {
     let Some(list) = summary["design_extremes"].as_array() else {
         return;
@@ -318,12 +330,14 @@ pub(crate) fn print_design_extremes(summary: &serde_json::Value, dt: f64) {
                 continue;
             };
             let show = |e: &serde_json::Value| {
+                let t = e["t"].as_f64().unwrap_or(f64::NAN);
                 format!(
-                    "{:>12.5e} {} at x = {:.3} m, t = {} s",
+                    "{:>12.5e} {} at x = {:.3} m, t = {} s{}",
                     e["value"].as_f64().unwrap_or(f64::NAN),
                     e["unit"].as_str().unwrap_or("?"),
                     e["x"].as_f64().unwrap_or(f64::NAN),
-                    time_of(e["t"].as_f64().unwrap_or(f64::NAN), dt)
+                    time_of(t, dt),
+                    initial(t)
                 )
             };
             println!(
@@ -331,6 +345,11 @@ pub(crate) fn print_design_extremes(summary: &serde_json::Value, dt: f64) {
                 show(hi),
                 show(lo)
             );
+            if beam == "landing" && quantity == "w" {
+                // w is the landing beam's displacement from its touchdown
+                // position: heave, pitch and bending together.
+                println!("  {:<21} (w: the landing beam's whole displacement, its rigid-body heave and pitch included)", "");
+            }
         }
     }
 }
