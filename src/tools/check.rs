@@ -2,6 +2,12 @@
 
 use crate::config::{Config, TimeSchemeKind, WettedSurface, BUOYANCY_TOLERANCE};
 use crate::structure::modal::Structure;
+use crate::tools::plausibility::{depth_report, depth_warnings, plausibility_warnings};
+pub use crate::tools::plausibility::{
+    DepthReport, CRITICAL_SPEED_MARGIN, GRAVITY_RANGE, SINK_RATE_LIMIT, STROKE_WARNING,
+};
+pub use crate::tools::warning::Warning;
+use crate::tools::warning::{fmt_len, sig};
 use crate::water::dispersion;
 use crate::water::mesh::Mesh;
 use serde::Serialize;
@@ -115,153 +121,6 @@ pub struct ZoneReport {
     pub excited: Vec<(String, f64)>,
 }
 
-/// The largest sink rate `check` takes for a landing without a warning
-/// (m/s): above CS 25.473's design limit of 3.05 m/s, with margin.
-pub const SINK_RATE_LIMIT: f64 = 4.0;
-
-/// The range of g (m/s²) `check` takes without a warning: Earth's, pole to
-/// equator and a little beyond.
-pub const GRAVITY_RANGE: (f64, f64) = (9.7, 9.9);
-
-/// The fraction of a unit's free length its parked static stroke may take
-/// before `check` warns.
-pub const STROKE_WARNING: f64 = 0.8;
-
-/// Inputs a valid configuration accepts that are probably slips: a sink
-/// rate beyond [`SINK_RATE_LIMIT`], a climbing touchdown, g outside
-/// [`GRAVITY_RANGE`], a parked deck deflection beyond the deck's
-/// thickness, a static stroke beyond [`STROKE_WARNING`] of the free length.
-fn plausibility_warnings(c: &Config, out: &mut Vec<Warning>) {
-    let t = &c.touchdown;
-    if t.vz <= -SINK_RATE_LIMIT {
-        out.push(Warning {
-            kind: "sink_rate",
-            fields: vec!["touchdown.vz"],
-            message: format!(
-                "touchdown.vz = {} m/s: a sink rate of {} m/s, beyond {SINK_RATE_LIMIT} m/s (CS 25.473's design limit landing is 3.05 m/s; 10 m/s is a crash); check the sign and the units",
-                t.vz,
-                -t.vz
-            ),
-        });
-    }
-    if t.vz > 0.0 {
-        out.push(Warning {
-            kind: "climbing_touchdown",
-            fields: vec!["touchdown.vz"],
-            message: format!(
-                "touchdown.vz = {} m/s > 0: the aircraft climbs at touchdown (Z is up; a landing sinks with vz < 0)",
-                t.vz
-            ),
-        });
-    }
-    let (g_lo, g_hi) = GRAVITY_RANGE;
-    if !(g_lo..=g_hi).contains(&c.gravity) {
-        out.push(Warning {
-            kind: "gravity",
-            fields: vec!["gravity"],
-            message: format!(
-                "gravity = {} m/s² is not Earth's ({g_lo}–{g_hi} m/s²); g is in m/s², 9.81",
-                c.gravity
-            ),
-        });
-    }
-    // The deck under the parked aircraft: the infinite beam's Winkler peak
-    // P β/(2ρg), or the whole beam's sinkage P/(ρ g L) if that is more.
-    let fb = &c.floating_beam;
-    let weight = crate::structure::parked::parked_weight(c);
-    let rg = c.water.density * c.gravity;
-    let beta = (rg / (4.0 * fb.bending_stiffness)).powf(0.25);
-    let deflection = (weight * beta / (2.0 * rg)).max(weight / (rg * fb.length));
-    if deflection > fb.thickness {
-        out.push(Warning {
-            kind: "deck_deflection",
-            fields: vec![
-                "floating_beam.bending_stiffness",
-                "floating_beam.thickness",
-                "landing_beam.mass_per_length",
-            ],
-            message: format!(
-                "the parked aircraft ({} N/m) bends the deck about {} m (P β/2ρg, β = (ρg/4EI)^¼), more than its thickness {} m: check floating_beam.bending_stiffness (N m² per metre of width) and the aircraft's mass per length",
-                sig(weight, 4),
-                sig(deflection, 4),
-                fb.thickness
-            ),
-        });
-    }
-    let units = c.gear.units();
-    for (i, (u, pk)) in units
-        .iter()
-        .zip(crate::structure::parked::parked_units(c))
-        .enumerate()
-    {
-        if let Some(stroke) = pk.stroke {
-            if stroke > STROKE_WARNING * u.free_length && stroke <= u.free_length {
-                out.push(Warning {
-                    kind: "static_stroke",
-                    fields: vec![
-                        match c.gear {
-                            crate::config::GearSpec::Single(_) => "gear.stiffness",
-                            crate::config::GearSpec::Units(_) => "gear[].stiffness",
-                        },
-                        "landing_beam.mass_per_length",
-                    ],
-                    message: format!(
-                        "gear unit {:?} ({}) is compressed {} m parked, {:.0} % of its free length {} m: a landing's dynamic stroke will bottom it; K is in N/m per metre of width",
-                        u.name,
-                        c.gear.path(i, "stiffness"),
-                        sig(stroke, 4),
-                        100.0 * stroke / u.free_length,
-                        u.free_length
-                    ),
-                });
-            }
-        }
-    }
-}
-
-/// Finite depth as `check` reports it (D13).
-#[derive(Debug, Clone, Serialize)]
-pub struct DepthReport {
-    /// h (m).
-    pub depth: f64,
-    /// √(gh) (m/s): the speed of the longest waves, the fastest there are.
-    pub shallow_water_speed: f64,
-    /// The minimum phase speed of the floating beam's flexural–gravity
-    /// waves over this depth (m/s); a load slower than it excites no
-    /// steady wave.
-    pub minimum_phase_speed: f64,
-    /// The wavelength at that minimum (m).
-    pub minimum_phase_speed_wavelength: f64,
-    /// The touchdown speed |V_X0| (m/s).
-    pub touchdown_speed: f64,
-}
-
-/// How close (relative) the aircraft's speed may come to a critical speed
-/// of the water before `check` warns: the steady response grows without
-/// bound as the speed nears either.
-pub const CRITICAL_SPEED_MARGIN: f64 = 0.1;
-
-/// The depth's report for a configuration (None on deep water).
-fn depth_report(c: &Config) -> Option<DepthReport> {
-    let h = c.water.depth?;
-    let fb = &c.floating_beam;
-    let beam = dispersion::FlexuralGravity {
-        bending_stiffness: fb.bending_stiffness,
-        mass: fb.mass_per_length,
-        density: c.water.density,
-        gravity: c.gravity,
-        depth: Some(h),
-    };
-    let (cmin, lambda) = beam.minimum_phase_speed();
-    Some(DepthReport {
-        depth: h,
-        shallow_water_speed: (c.gravity * h).sqrt(),
-        minimum_phase_speed: cmin,
-        minimum_phase_speed_wavelength: lambda,
-        touchdown_speed: c.touchdown.vx.abs(),
-    })
-}
-
 /// The longest wave an absorbing zone absorbs, as a multiple of its
 /// length: with the default form, ramp and strength the reflection is below
 /// 2 % from 8 elements per wavelength to 1.1 L_a (docs/validation.md);
@@ -287,24 +146,6 @@ pub struct UnitReport {
     pub static_stroke: Option<f64>,
     /// Its free length (m).
     pub free_length: f64,
-}
-
-/// Something a valid configuration implies that is probably not meant, and
-/// the fields to change.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct Warning {
-    /// What it is, e.g. `element_ratio`, `nyquist_landing`.
-    pub kind: &'static str,
-    /// The configuration fields that set it.
-    pub fields: Vec<&'static str>,
-    /// What it is, what it does to the results, and what to change.
-    pub message: String,
-}
-
-impl fmt::Display for Warning {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} (fields: {})", self.message, self.fields.join(", "))
-    }
 }
 
 /// Interface and free-surface elements may differ in length by this
@@ -548,35 +389,7 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
             });
         }
     }
-    if let Some(d) = depth_report(c) {
-        let v = d.touchdown_speed;
-        for (kind, name, speed) in [
-            (
-                "near_shallow_water_speed",
-                "the shallow-water speed √(gh)",
-                d.shallow_water_speed,
-            ),
-            (
-                "near_minimum_phase_speed",
-                "the minimum phase speed of the deck's flexural–gravity waves",
-                d.minimum_phase_speed,
-            ),
-        ] {
-            if ((v - speed) / speed).abs() < CRITICAL_SPEED_MARGIN {
-                out.push(Warning {
-                    kind,
-                    fields: vec!["touchdown.vx", "water.depth"],
-                    message: format!(
-                        "the touchdown speed {} m/s is within {:.0} % of {name}, {} m/s over water.depth = {} m: a load moving near it drives a steady response that grows without bound (resonance), so the run's deflections are large and slow to settle; if that is not the question asked, change touchdown.vx or water.depth",
-                        sig(v, 4),
-                        100.0 * CRITICAL_SPEED_MARGIN,
-                        sig(speed, 4),
-                        d.depth
-                    ),
-                });
-            }
-        }
-    }
+    depth_warnings(c, &mut out);
     plausibility_warnings(c, &mut out);
     if c.touchdown.ax > 0.0 {
         out.push(Warning {
@@ -688,18 +501,6 @@ fn zone_report(c: &Config, extent: f64, end_time: f64) -> Option<ZoneReport> {
         shortest_reaching: g * t_reach * t_reach / (2.0 * PI),
         excited,
     })
-}
-
-/// A length without float noise (6 significant digits).
-fn fmt_len(x: f64) -> String {
-    sig(x, 6)
-}
-
-/// `x` rounded to `digits` significant digits, shortest form.
-fn sig(x: f64, digits: usize) -> String {
-    let s = format!("{x:.*e}", digits.saturating_sub(1));
-    let v: f64 = s.parse().unwrap_or(x);
-    format!("{v}")
 }
 
 impl CheckReport {

@@ -4,5 +4,7 @@
 
 pub mod check;
 pub mod diff;
+pub mod plausibility;
 pub mod sweep;
+pub mod warning;
 pub mod zone_reflection;
