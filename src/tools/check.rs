@@ -617,9 +617,14 @@ impl fmt::Display for CheckReport {
         match (self.kernel_growth_rate, self.kernel_growth_factor) {
             (Some(g), Some(x)) if g > 0.0 => writeln!(
                 f,
-                "log kernel      ln(r/R0), R0 = {} m (default {:.3} m): a spurious free-surface mode grows at {g:.4} 1/s, ×{x:.3} over the run{}",
+                "log kernel      ln(r/R0), R0 = {} m (default {:.3} m): a spurious free-surface mode grows at {g:.4} 1/s, ×{} over the run{}",
                 self.log_kernel_length,
                 self.default_log_kernel_length,
+                if x < 1e6 {
+                    format!("{x:.3}")
+                } else {
+                    format!("{x:.3e}")
+                },
                 if x > std::f64::consts::E {
                     ": more than one e-folding, long enough to matter (D11)"
                 } else {
