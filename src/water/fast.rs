@@ -182,8 +182,9 @@ const COUPLING_RANK_TOL: f64 = 1e-12;
 
 /// One mirror block's structure coupling.
 struct Block {
-    /// S⁻¹ K_S (N_st,b × N_f).
-    ks: Compressed,
+    /// S⁻¹ K_S (N_st,b × N_f); over a bed, where the step does not fold
+    /// A⁻¹ into it, None (`Bed` holds its two parts).
+    ks: Option<Compressed>,
     /// P = A⁻¹ a1 D_FS (N_f × N_st,b).
     p: Compressed,
 }
@@ -214,7 +215,12 @@ impl FastHistory {
     pub fn coupling_ranks(&self) -> [(usize, usize, usize); 2] {
         [0, 1].map(|k| {
             let b = &self.blocks[k];
-            (b.p.ncols(), b.ks.inner(), b.p.inner())
+            let ks = match (&b.ks, &self.bed) {
+                (Some(ks), _) => ks.inner(),
+                (None, Some(bed)) => bed.blocks[k][0].inner(),
+                (None, None) => 0,
+            };
+            (b.p.ncols(), ks, b.p.inner())
         })
     }
 }
@@ -390,7 +396,11 @@ impl FastHistory {
             m_sf[0].transpose().to_owned(),
             m_sf[1].transpose().to_owned(),
         ];
-        let w_t = surface.solve_columns([&m_sf_t[0], &m_sf_t[1]]);
+        // M_SF A⁻¹ for S⁻¹K_S: deep water only (over a bed the step applies
+        // S⁻¹D_SF and S⁻¹M_SF instead).
+        let w_t = image
+            .is_none()
+            .then(|| surface.solve_columns([&m_sf_t[0], &m_sf_t[1]]));
         let mut schur = Vec::new();
         let mut blocks = Vec::new();
         let mut bed_blocks = Vec::new();
@@ -402,18 +412,20 @@ impl FastHistory {
                 what: "the structure's Schur complement",
                 why: "a zero pivot".into(),
             })?;
-            let kmat = match &zone {
-                // M_SF A_z⁻¹ from M_SF A⁻¹; applied to w' = D⁻¹ w.
-                Some(zc) => {
-                    let mut xa = w_t[k].transpose().to_owned();
-                    zc.correct_rows(k, &m_sf[k], &mut xa);
-                    Mat::from_fn(ns, nf, |i, j| -a1 * (d_sf[k][(i, j)] + PI * xa[(i, j)]))
-                }
-                None => Mat::from_fn(ns, nf, |i, j| {
-                    -(a1 / a4) * (d_sf[k][(i, j)] + PI * w_t[k][(j, i)])
-                }),
-            };
-            let ks = lu.solve(kmat.as_ref());
+            let ks = w_t.as_ref().map(|w_t| {
+                let kmat = match &zone {
+                    // M_SF A_z⁻¹ from M_SF A⁻¹; applied to w' = D⁻¹ w.
+                    Some(zc) => {
+                        let mut xa = w_t[k].transpose().to_owned();
+                        zc.correct_rows(k, &m_sf[k], &mut xa);
+                        Mat::from_fn(ns, nf, |i, j| -a1 * (d_sf[k][(i, j)] + PI * xa[(i, j)]))
+                    }
+                    None => Mat::from_fn(ns, nf, |i, j| {
+                        -(a1 / a4) * (d_sf[k][(i, j)] + PI * w_t[k][(j, i)])
+                    }),
+                };
+                lu.solve(kmat.as_ref())
+            });
             if image.is_some() {
                 // Over a bed: y_S = −a1 (S⁻¹D_SF w̃ − S⁻¹M_SF u), u = A⁻¹ H_FF w̃.
                 bed_blocks.push([
@@ -495,7 +507,7 @@ impl FastHistory {
             Mat::zeros(st.len(), nmodes)
         };
         let mut blocks = blocks.into_iter().map(|(ks, p)| Block {
-            ks: Compressed::new(ks, COUPLING_RANK_TOL),
+            ks: ks.map(|ks| Compressed::new(ks, COUPLING_RANK_TOL)),
             p: Compressed::new(p, COUPLING_RANK_TOL),
         });
         let (b0, b1) = (blocks.next().expect("sym"), blocks.next().expect("anti"));
@@ -537,7 +549,7 @@ impl FastHistory {
                 self.nf.max(
                     self.blocks
                         .iter()
-                        .map(|b| b.ks.inner().max(b.p.inner()))
+                        .map(|b| b.ks.as_ref().map_or(0, Compressed::inner).max(b.p.inner()))
                         .max()
                         .unwrap_or(0)
                 )
@@ -583,12 +595,7 @@ impl FastHistory {
             return self.respond_zone(zc, w_sym, w_anti, y_sym, y_anti, work);
         }
         let nf = self.nf;
-        for (i, p) in work.packed.iter_mut().enumerate() {
-            *p = Complex {
-                re: w_sym[i],
-                im: w_anti[i],
-            };
-        }
+        pack(&mut work.packed, w_sym, w_anti);
         self.surface_solve(work);
         let ws = [w_sym, w_anti];
         let ys = [y_sym, y_anti];
@@ -596,7 +603,8 @@ impl FastHistory {
             let u = &mut work.u[k];
             let b = &self.blocks[k];
             let (yf, yst) = y.split_at_mut(nf);
-            b.ks.apply(yst, ws[k], &mut work.tmp, 1.0, false);
+            let ks = b.ks.as_ref().expect("deep water's S⁻¹K_S");
+            ks.apply(yst, ws[k], &mut work.tmp, 1.0, false);
             let k_pi = PI * self.a1;
             let inv_a4 = 1.0 / self.a4;
             for i in 0..nf {
@@ -651,12 +659,7 @@ impl FastHistory {
                 wt[0][i] = w_sym[i] * d;
                 wt[1][i] = w_anti[i] * d;
             }
-            for (i, p) in work.packed.iter_mut().enumerate() {
-                *p = Complex {
-                    re: wt[0][i],
-                    im: wt[1][i],
-                };
-            }
+            pack(&mut work.packed, &wt[0], &wt[1]);
             bed.double.apply(&mut work.packed, image_work);
         }
         self.surface_solve(work);
@@ -665,10 +668,7 @@ impl FastHistory {
         for (k, y) in ys.into_iter().enumerate() {
             let u = &mut work.u[k];
             if let Some(zc) = &self.zone {
-                for (c, &i) in work.cz.iter_mut().zip(&zc.idx) {
-                    *c = u[i];
-                }
-                matvec_add(u, zc.w[k].as_ref(), &work.cz, -1.0);
+                zc.correct(k, u, &mut work.cz);
             }
             let [kd, km] = &bed.blocks[k];
             let (yf, yst) = y.split_at_mut(nf);
@@ -697,31 +697,30 @@ impl FastHistory {
             work.wz[0][i] = w_sym[i] * zc.dinv[i];
             work.wz[1][i] = w_anti[i] * zc.dinv[i];
         }
-        for (i, p) in work.packed.iter_mut().enumerate() {
-            *p = Complex {
-                re: work.wz[0][i],
-                im: work.wz[1][i],
-            };
-        }
+        pack(&mut work.packed, &work.wz[0], &work.wz[1]);
         self.surface_solve(work);
         let ys = [y_sym, y_anti];
         for (k, y) in ys.into_iter().enumerate() {
             let u = &mut work.u[k];
-            // The zone: u ← u − W u[Z].
-            for (c, &i) in work.cz.iter_mut().zip(&zc.idx) {
-                *c = u[i];
-            }
-            matvec_add(u, zc.w[k].as_ref(), &work.cz, -1.0);
+            zc.correct(k, u, &mut work.cz);
             let b = &self.blocks[k];
             let wz = &work.wz[k];
             let (yf, yst) = y.split_at_mut(nf);
-            b.ks.apply(yst, wz, &mut work.tmp, 1.0, false);
+            let ks = b.ks.as_ref().expect("deep water's S⁻¹K_S");
+            ks.apply(yst, wz, &mut work.tmp, 1.0, false);
             let k_pi = PI * self.a1;
             for i in 0..nf {
                 yf[i] = wz[i] + k_pi * u[i];
             }
             b.p.apply(yf, yst, &mut work.tmp, -1.0, true);
         }
+    }
+}
+
+/// Two real vectors as one complex one, `s + i a`, for the FFT solves.
+fn pack(packed: &mut [Complex], s: &[f64], a: &[f64]) {
+    for ((p, &re), &im) in packed.iter_mut().zip(s).zip(a) {
+        *p = Complex { re, im };
     }
 }
 

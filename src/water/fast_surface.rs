@@ -4,7 +4,7 @@
 //! correction of that inverse on its columns (D12). [`super::fast`] builds
 //! them and steps with them.
 
-use crate::numerics::linalg::{product, Lu};
+use crate::numerics::linalg::{matvec_add, product, Lu};
 use crate::numerics::toeplitz::{Complex, Scratch, ToeplitzInverse};
 use faer::Mat;
 use std::f64::consts::PI;
@@ -201,6 +201,15 @@ impl ZoneCorrection {
             q,
             w,
         })
+    }
+
+    /// The zone's correction of one solve, block k: `u ← u − W u[Z]`
+    /// (A_z⁻¹x from u = A⁻¹x); `cz` is scratch of the zone's size.
+    pub(super) fn correct(&self, k: usize, u: &mut [f64], cz: &mut [f64]) {
+        for (c, &i) in cz.iter_mut().zip(&self.idx) {
+            *c = u[i];
+        }
+        matvec_add(u, self.w[k].as_ref(), cz, -1.0);
     }
 
     /// `z ← A_z⁻¹ B` from z = A⁻¹ B, per block.
