@@ -159,7 +159,7 @@ fn main() {
                     let t1 = std::time::Instant::now();
                     for k in 0..steps {
                         q[0] = 1e-3 * (0.01 * k as f64).sin();
-                        water.history(&state, &q_old, &mut work);
+                        water.history(&state, &q_old, k as f64 * c.time.step, &mut work);
                         water.advance(&mut state, &q, &mut work);
                     }
                     let per = t1.elapsed().as_secs_f64() / steps as f64;

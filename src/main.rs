@@ -11,6 +11,7 @@ use cli::check::check;
 use cli::compare::{diff, verify};
 use cli::info::info;
 use cli::input::{load, schema_path, Failure, EXIT_INPUT};
+use cli::rao::rao;
 use cli::run::{reproduce, run};
 use cli::sweep::{run_sweep, sweep_headline, sweep_index_from, sweep_plan};
 
@@ -26,6 +27,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run(args),
         Command::Reproduce { archive, output } => reproduce(&archive, output),
         Command::Info { archive, json } => info(&archive, json),
+        Command::Rao { archive, json } => rao(&archive, json),
         Command::Diff(args) => diff(args),
         Command::Verify { archive, json } => Ok(verify(&archive, json)),
         Command::Sweep {

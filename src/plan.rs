@@ -11,8 +11,9 @@
 
 use crate::config::rules::Problems;
 use crate::config::{
-    Config, ConfigError, ConfigErrors, SchemeName, WaterOperator, ZoneForm, ZoneRamp,
-    DEFAULT_RHO_INFINITY,
+    Config, ConfigError, ConfigErrors, SchemeName, SeaSpectrum, WaterOperator, Waves, ZoneForm,
+    ZoneRamp, DEFAULT_COMPONENTS, DEFAULT_GAMMA, DEFAULT_RAMP_PERIODS, DEFAULT_RHO_INFINITY,
+    DEFAULT_SEED,
 };
 use crate::structure::motion::Motion;
 use crate::water::mesh::Mesh;
@@ -70,7 +71,11 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
         }
         _ => {}
     }
-    let half = 0.5 * fb.length;
+    let (g, depth) = (config.gravity, config.water.depth);
+    if let Some(waves) = &mut config.waves {
+        resolve_waves(waves, g, depth);
+    }
+    let half = 0.5 * config.floating_beam.length;
     config
         .output
         .floating_points
@@ -134,7 +139,44 @@ pub fn written(config: &Config) -> Config {
     if tm.rho_infinity == Some(DEFAULT_RHO_INFINITY) {
         tm.rho_infinity = None;
     }
+    let (g, depth) = (c.gravity, c.water.depth);
+    if let Some(w) = &mut c.waves {
+        let default_ramp = DEFAULT_RAMP_PERIODS * crate::water::incident::period(w, g, depth);
+        match w {
+            Waves::Regular { ramp, .. } | Waves::Irregular { ramp, .. } => {
+                if *ramp == Some(default_ramp) {
+                    *ramp = None;
+                }
+            }
+        }
+    }
     c
+}
+
+/// The incident waves' defaults: the ramp (two periods, the peak period of
+/// a sea), JONSWAP's γ, the number of components and the seed.
+fn resolve_waves(w: &mut Waves, g: f64, depth: Option<f64>) {
+    let default_ramp = DEFAULT_RAMP_PERIODS * crate::water::incident::period(w, g, depth);
+    match w {
+        Waves::Regular { ramp, .. } => {
+            ramp.get_or_insert(default_ramp);
+        }
+        Waves::Irregular {
+            spectrum,
+            gamma,
+            components,
+            seed,
+            ramp,
+            ..
+        } => {
+            if *spectrum == SeaSpectrum::Jonswap {
+                gamma.get_or_insert(DEFAULT_GAMMA);
+            }
+            components.get_or_insert(DEFAULT_COMPONENTS);
+            seed.get_or_insert(DEFAULT_SEED);
+            ramp.get_or_insert(default_ramp);
+        }
+    }
 }
 
 /// Which operator a resolved configuration runs and why, in one line

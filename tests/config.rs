@@ -71,9 +71,39 @@ fn resolved_full_take_off() -> Value {
     full
 }
 
+/// The incident waves that hold `path` (`waves.*`): regular waves with
+/// every field (the wavelength in place of the period for
+/// `waves.wavelength`), or a sea with every field for a sea's.
+fn waves_for(path: &str) -> Value {
+    let sea = [
+        "waves.spectrum",
+        "waves.significant_height",
+        "waves.peak_period",
+        "waves.gamma",
+        "waves.components",
+        "waves.seed",
+    ];
+    if sea.contains(&path) {
+        json!({ "kind": "irregular", "spectrum": "jonswap", "significant_height": 0.02,
+                "peak_period": 1.5, "gamma": 3.3, "components": 10, "seed": 1, "ramp": 3.0,
+                "direction": "+x" })
+    } else if path == "waves.wavelength" {
+        json!({ "kind": "regular", "amplitude": 0.01, "wavelength": 3.5, "phase": 0.0,
+                "ramp": 3.0, "direction": "+x" })
+    } else {
+        json!({ "kind": "regular", "amplitude": 0.01, "period": 1.5, "phase": 0.0,
+                "ramp": 3.0, "direction": "+x" })
+    }
+}
+
 /// The full document that holds `path`.
 fn full_for(path: &str, landing: &Value, take_off: &Value) -> Value {
     let top = path.split('.').next().unwrap();
+    if top == "waves" {
+        let mut doc = landing.clone();
+        doc["waves"] = waves_for(path);
+        return doc;
+    }
     if TAKE_OFF_ONLY.contains(&top) {
         take_off.clone()
     } else {
@@ -300,6 +330,20 @@ fn schema_properties_are_exactly_the_struct_fields() {
             "water.absorbing_zone.form",
             "water.absorbing_zone.ramp",
             "water.depth",
+            "waves",
+            "waves.kind",
+            "waves.amplitude",
+            "waves.period",
+            "waves.wavelength",
+            "waves.phase",
+            "waves.ramp",
+            "waves.direction",
+            "waves.spectrum",
+            "waves.significant_height",
+            "waves.peak_period",
+            "waves.gamma",
+            "waves.components",
+            "waves.seed",
         ] {
             if !in_struct.contains(p) {
                 expected.remove(p);
@@ -396,7 +440,18 @@ fn schema_required_and_defaults_agree_with_serde() {
             // ... as a take-off its start, in its place,
             || p == "start"
             // ... and a take-off its phases (a rule: `start` needs a motion).
-            || p == "motion";
+            || p == "motion"
+            // Each kind of waves its own fields (the schema's if/then), a
+            // regular wave its period or wavelength (a rule).
+            || [
+                "waves.amplitude",
+                "waves.period",
+                "waves.wavelength",
+                "waves.spectrum",
+                "waves.significant_height",
+                "waves.peak_period",
+            ]
+            .contains(&p.as_str());
         let full = full_for(p, &landing, &take_off);
         let mut without = full.clone();
         // Written only when true: put the default in to take it out.
@@ -551,8 +606,8 @@ fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
             .cloned(),
     );
     // The root, the six sections, the gear (object form), the lift, the
-    // absorbing zone, and a take-off's start and rotation.
-    assert_eq!(objects.len(), 12);
+    // absorbing zone, a take-off's start and rotation, and the waves.
+    assert_eq!(objects.len(), 13);
     for o in &objects {
         let mut doc = full_for(o, &full, &take_off);
         set(&mut doc, &join(o, "bogus"), json!(1));

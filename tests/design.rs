@@ -623,13 +623,13 @@ impl Observer for EnvelopeCheck {
     }
 }
 
-/// Format versions at the edge: this build writes 3 and reads 1, 2 and 3;
-/// a file that says 4 is refused with the versions it could read. (The
+/// Format versions at the edge: this build writes 4 and reads 1 to 4;
+/// a file that says 5 is refused with the versions it could read. (The
 /// version lives in the metadata record, which has no CRC: patching its
 /// one-digit value gives the same file under another version.)
 #[test]
-fn archives_of_format_versions_1_to_3_are_read_and_4_refused() {
-    assert_eq!(landing_fsi::archive::FORMAT_VERSION, 3);
+fn archives_of_format_versions_1_to_4_are_read_and_5_refused() {
+    assert_eq!(landing_fsi::archive::FORMAT_VERSION, 4);
     let mut c = small();
     c.time.end = 0.02;
     let model = Model::new(&c).expect("model");
@@ -648,13 +648,13 @@ fn archives_of_format_versions_1_to_3_are_read_and_4_refused() {
         .position(|w| w == key)
         .expect("format_version in the metadata")
         + key.len();
-    assert_eq!(bytes[at], b'3');
+    assert_eq!(bytes[at], b'4');
     let info = ArchiveReader::open(&path)
         .expect("v3")
         .info()
         .expect("info");
-    assert_eq!(info.metadata["format_version"], "3");
-    for (digit, readable) in [(b'1', true), (b'2', true), (b'4', false)] {
+    assert_eq!(info.metadata["format_version"], "4");
+    for (digit, readable) in [(b'1', true), (b'2', true), (b'3', true), (b'5', false)] {
         let mut patched = bytes.clone();
         patched[at] = digit;
         let p = temp_path("design", &format!("v{}.mcap", digit as char));
@@ -668,7 +668,7 @@ fn archives_of_format_versions_1_to_3_are_read_and_4_refused() {
                 assert!(!readable, "version {} refused: {e}", digit as char);
                 let msg = e.to_string();
                 assert!(
-                    msg.contains("format version 4; this build reads 1, 2 and 3"),
+                    msg.contains("format version 5; this build reads 1, 2, 3 and 4"),
                     "{msg}"
                 );
             }

@@ -1,5 +1,5 @@
 //! `landing-fsi verify`: whole archives pass (ours, and the same run
-//! rewritten by the stock `mcap` writer, as format 1, 2 and 3); each kind of
+//! rewritten by the stock `mcap` writer, as format 1, 2, 3 and 4); each kind of
 //! damage is found and named with where; files that are not landing-fsi
 //! archives are refused with exit 2. Interrupted and killed runs are in
 //! tests/archive.rs beside the tests that make them.
@@ -93,7 +93,7 @@ fn a_whole_archive_is_whole() {
 #[test]
 fn the_stock_writers_copy_verifies_whole_in_both_format_versions() {
     let (path, bytes) = good();
-    for version in ["1", "2", "3"] {
+    for version in ["1", "2", "3", "4"] {
         let out = temp(&format!("stock-v{version}.mcap"));
         common::rewrite_with_stock_writer(bytes, &out, version);
         let v = verify(&out);
@@ -107,12 +107,12 @@ fn the_stock_writers_copy_verifies_whole_in_both_format_versions() {
             verify(path).messages.values().sum::<u64>() as usize
         );
     }
-    let out = temp("stock-v4.mcap");
-    common::rewrite_with_stock_writer(bytes, &out, "4");
-    assert!(problems(&out).contains("format version 4; this build reads 1, 2 and 3"));
+    let out = temp("stock-v5.mcap");
+    common::rewrite_with_stock_writer(bytes, &out, "5");
+    assert!(problems(&out).contains("format version 5; this build reads 1, 2, 3 and 4"));
     let e = ArchiveReader::open(&out).err().unwrap().to_string();
     assert!(
-        e.contains("incompatible") && e.contains("format version 4"),
+        e.contains("incompatible") && e.contains("format version 5"),
         "{e}"
     );
 }

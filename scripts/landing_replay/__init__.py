@@ -26,6 +26,9 @@ FORMAT_VERSIONS = {
     "design quantities under each gear unit: /gear gains unit_deck_w, unit_deck_w_ddot, unit_deck_moment, "
     "unit_deck_shear_left, unit_deck_shear_right (the floating beam at the unit's moving contact point) and "
     "unit_landing_moment; /summary gains gear_unit_envelopes",
+    4: "incident waves (the configuration's waves), only where a run has them: /free_surface gains "
+    "eta_incident and eta_total (its phi, phi_dot and eta are then the disturbance's), /energy gains "
+    "incident_work; /pressure and /loads include the incident (Froude-Krylov) pressure",
 }
 
 #: The newest format version this tool reads (what landing-fsi writes now).
@@ -33,7 +36,7 @@ SUPPORTED_FORMAT_VERSION = max(FORMAT_VERSIONS)
 
 
 def readable_versions() -> str:
-    """The versions this tool reads, in words: "1, 2 and 3"."""
+    """The versions this tool reads, in words: "1, 2, 3 and 4"."""
     names = [str(v) for v in sorted(FORMAT_VERSIONS)]
     return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
 

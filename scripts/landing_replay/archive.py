@@ -542,16 +542,21 @@ def _decode_free_surface(path, topic, times, datas, surface: Surface) -> Series:
     a, b = int(idx[0]), int(idx[-1]) + 1
     n_all = surface.count
     rows = np.empty((n, b - a))
+    # With incident waves (format 4) the surface shown is the total
+    # elevation, incident plus disturbance.
+    key = b'"eta_total":' if datas and b'"eta_total":' in datas[0] else b'"eta":'
     for i, d in enumerate(datas):
         try:
             steps[i] = _int_after(d, b'"step":')
-            rows[i] = _array_slice(d, b'"eta":', a, b, n_all)
+            rows[i] = _array_slice(d, key, a, b, n_all)
         except (ValueError, IndexError):
             # Not the compact layout the writer uses: parse the message.
             try:
                 m = json.loads(d)
                 steps[i] = int(m["step"])
-                rows[i] = np.array([np.nan if x is None else x for x in m["eta"][a:b]], dtype=np.float64)
+                rows[i] = np.array(
+                    [np.nan if x is None else x for x in m[key.strip(b'":').decode()][a:b]], dtype=np.float64
+                )
             except (ValueError, KeyError, TypeError, RecursionError):
                 raise ArchiveError(path, f"a {topic} message has no usable η") from None
     return Series(topic, times, steps, {"eta": rows[:, idx - a]})

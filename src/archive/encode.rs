@@ -212,6 +212,9 @@ impl Encoding {
             },
         )?;
         let eta = Eta(&s.phi_dot, self.gravity);
+        // Incident waves: the water state is the disturbance; the incident
+        // and the total elevation are written beside it.
+        let waves = !o.eta_incident.is_empty();
         at.put(
             chunk,
             Topic::FreeSurface,
@@ -221,6 +224,8 @@ impl Encoding {
                 phi: &s.phi,
                 phi_dot: &s.phi_dot,
                 eta,
+                eta_incident: waves.then_some(&o.eta_incident[..]),
+                eta_total: waves.then_some(EtaTotal(eta, &o.eta_incident)),
             },
         )?;
         at.put(
@@ -295,11 +300,22 @@ impl Encoding {
 }
 
 /// η = −φ̇/g serialised without storing it.
+#[derive(Clone, Copy)]
 pub(super) struct Eta<'a>(pub(super) &'a [f64], pub(super) f64);
 
 impl Serialize for Eta<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_seq(self.0.iter().map(|v| -v / self.1))
+    }
+}
+
+/// η_D + η_I, each as written (so that the total is their sum exactly).
+pub(super) struct EtaTotal<'a>(pub(super) Eta<'a>, pub(super) &'a [f64]);
+
+impl Serialize for EtaTotal<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let Eta(phi_dot, g) = self.0;
+        s.collect_seq(phi_dot.iter().zip(self.1).map(|(v, i)| -v / g + i))
     }
 }
 
@@ -358,6 +374,10 @@ pub(super) struct FreeSurfaceMsg<'a> {
     pub(super) phi: &'a [f64],
     pub(super) phi_dot: &'a [f64],
     pub(super) eta: Eta<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) eta_incident: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) eta_total: Option<EtaTotal<'a>>,
 }
 
 #[derive(Serialize)]

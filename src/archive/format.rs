@@ -29,15 +29,21 @@
 ///   the unit's moving contact point) and `unit_landing_moment`;
 ///   `/summary` gains `gear_unit_envelopes`. Every version-2 field is kept
 ///   with its meaning.
+/// - 4: incident waves (`waves`), and only where a run has them:
+///   `/free_surface` adds `eta_incident` and `eta_total` (its `phi`,
+///   `phi_dot` and `eta` are then the disturbance's), `/energy` adds
+///   `incident_work`; `/pressure` and `/loads` include the incident
+///   (Froude–Krylov) pressure. A calm run's archive is version 3's field
+///   for field.
 ///
 /// [`ADDED_FIELDS`] lists the same changes field by field (for `diff`).
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// Every format version this build reads (older archives lack only the
 /// fields added since, so readers treat those as optional). The one
 /// place the Rust readers know about versions: `verify` checks messages
 /// against the schemas each file carries.
-pub const READABLE_FORMAT_VERSIONS: [u32; 3] = [1, 2, 3];
+pub const READABLE_FORMAT_VERSIONS: [u32; 4] = [1, 2, 3, 4];
 
 /// Every field a format version added, as (version, topic, top-level key
 /// of the topic's messages): what an archive of an older version lacks.
@@ -78,6 +84,9 @@ pub const ADDED_FIELDS: &[(u32, &str, &str)] = &[
     (3, "/gear", "unit_deck_moment"),
     (3, "/gear", "unit_deck_shear_left"),
     (3, "/gear", "unit_deck_shear_right"),
+    (4, "/free_surface", "eta_incident"),
+    (4, "/free_surface", "eta_total"),
+    (4, "/energy", "incident_work"),
     (3, "/gear", "unit_landing_moment"),
     (3, "/summary", "gear_unit_envelopes"),
 ];

@@ -78,6 +78,18 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The response amplitude operator of a run in regular waves: the first
+    /// harmonic of the deck's deflection over the last 3 whole periods,
+    /// over the wave amplitude, at every output point and element centre.
+    /// Exit 0 settled, 1 not settled (the harmonic still moved by more than
+    /// 1 % over the 3 periods before), 2 no RAO in this file.
+    Rao {
+        /// The archive of a run with `waves.kind = "regular"`.
+        archive: PathBuf,
+        /// Print the RAO as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Check every byte of a run archive: framing, CRCs, indexes,
     /// statistics, every message against its schema, metadata and
     /// config.json. Exit 0 whole, 1 problems found, 2 not a landing-fsi archive.

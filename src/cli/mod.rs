@@ -5,5 +5,6 @@ pub(crate) mod check;
 pub(crate) mod compare;
 pub(crate) mod info;
 pub(crate) mod input;
+pub(crate) mod rao;
 pub(crate) mod run;
 pub(crate) mod sweep;

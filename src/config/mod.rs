@@ -10,8 +10,13 @@ use std::fmt;
 mod motion;
 mod parse;
 pub(crate) mod rules;
+mod waves;
 
 pub use motion::{Phase, Rotation, Start, Until};
+pub use waves::{
+    Heading, SeaSpectrum, Waves, DEFAULT_COMPONENTS, DEFAULT_GAMMA, DEFAULT_RAMP_PERIODS,
+    DEFAULT_SEED,
+};
 
 /// The paper's §7.2 landing case, the default run (shipped as
 /// `examples/paper-7.2.json`; embedded so it cannot drift from the file).
@@ -66,6 +71,9 @@ pub struct Config {
     pub rotation: Option<Rotation>,
     /// The water and its boundary-element discretisation.
     pub water: Water,
+    /// Incident waves; absent = calm water (the paper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waves: Option<Waves>,
     /// Time stepping.
     pub time: Time,
     /// Where profiles are sampled for output.

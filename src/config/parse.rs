@@ -26,6 +26,7 @@ pub(super) fn array_for_object(text: &str) -> Option<String> {
         "touchdown",
         "start",
         "rotation",
+        "waves",
         "water",
         "time",
         "output",

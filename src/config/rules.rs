@@ -106,6 +106,7 @@ impl Config {
             }
         }
         motion_problems(c, &mut p);
+        wave_problems(c, &mut p);
         if t.pitch.is_finite() && t.pitch.abs() > 0.35 {
             p.push(
                 "touchdown.pitch",
@@ -422,6 +423,76 @@ fn motion_problems(c: &Config, p: &mut Problems) {
         p.finite("rotation.moment", r.moment);
         if let Some(d) = r.duration {
             p.positive("rotation.duration", d);
+        }
+    }
+}
+
+/// The rules of the incident waves' fields on their own.
+fn wave_problems(c: &Config, p: &mut Problems) {
+    let Some(w) = &c.waves else {
+        return;
+    };
+    if let Some(r) = w.ramp() {
+        p.positive("waves.ramp", r);
+    }
+    match w {
+        Waves::Regular {
+            amplitude,
+            period,
+            wavelength,
+            phase,
+            ..
+        } => {
+            p.positive("waves.amplitude", *amplitude);
+            p.finite("waves.phase", *phase);
+            match (period, wavelength) {
+                (Some(t), None) => p.positive("waves.period", *t),
+                (None, Some(l)) => p.positive("waves.wavelength", *l),
+                (None, None) => p.push(
+                    "waves.period",
+                    "",
+                    "is required: the wave's period T (s), or its wavelength λ (m) as waves.wavelength".into(),
+                ),
+                (Some(t), Some(_)) => p.push(
+                    "waves.period",
+                    t,
+                    "and waves.wavelength both set the wave: give one (the other follows from the dispersion relation)".into(),
+                ),
+            }
+        }
+        Waves::Irregular {
+            spectrum,
+            significant_height,
+            peak_period,
+            gamma,
+            components,
+            ..
+        } => {
+            p.positive("waves.significant_height", *significant_height);
+            p.positive("waves.peak_period", *peak_period);
+            if let Some(g) = gamma {
+                match spectrum {
+                    SeaSpectrum::PiersonMoskowitz => p.push(
+                        "waves.gamma",
+                        g,
+                        "is JONSWAP's peak enhancement; waves.spectrum is \"pierson-moskowitz\" (γ = 1 by definition)".into(),
+                    ),
+                    SeaSpectrum::Jonswap => {
+                        if !(g.is_finite() && (1.0..=20.0).contains(g)) {
+                            p.push(
+                                "waves.gamma",
+                                g,
+                                "must be between 1 (Pierson–Moskowitz) and 20 (JONSWAP's mean is 3.3)".into(),
+                            );
+                        }
+                    }
+                }
+            }
+            if let Some(n) = components {
+                if !(1..=10_000).contains(n) {
+                    p.push("waves.components", n, "must be between 1 and 10000".into());
+                }
+            }
         }
     }
 }

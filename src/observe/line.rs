@@ -18,6 +18,15 @@ pub struct LineObservation {
     /// ½(ρ/g)∫N₀φ² at the previous step (D12).
     zone_power: f64,
     zone_spring: f64,
+    /// Incident waves: u_I on the structure's elements, φ̇_I at the
+    /// interface centres, the Froude–Krylov load C_d φ̇_I on the modes and
+    /// the disturbance's source power Σ ℓ φ̇_D u_I, at this step (and the
+    /// last two at the previous one).
+    u_incident: Vec<f64>,
+    phi_dot_incident: Vec<f64>,
+    froude_krylov: Vec<f64>,
+    froude_krylov_prev: Vec<f64>,
+    source_power: f64,
 }
 
 impl LineObservation {
@@ -92,10 +101,25 @@ impl LineObservation {
         o.p_hydrodynamic.resize(ns, 0.0);
         o.p_hydrostatic.resize(ns, 0.0);
         o.p_total.resize(ns, 0.0);
+        let waves = m.water.waves.as_ref();
+        if let Some(wv) = waves {
+            self.phi_dot_incident.resize(ns, 0.0);
+            wv.interface_potential.rate(t, &mut self.phi_dot_incident);
+            self.u_incident.resize(wv.normal_velocity.len(), 0.0);
+            wv.normal_velocity.value(t, &mut self.u_incident);
+            o.eta_incident.resize(wv.free_surface_potential.len(), 0.0);
+            wv.free_surface_potential.rate(t, &mut o.eta_incident);
+            o.eta_incident.iter_mut().for_each(|e| *e /= -g);
+        }
         let (mut fd_hd, mut td_hd) = (0.0, 0.0);
         for k in 0..ns {
             let e = &mesh.elements[mesh.interface.start + k];
-            let ph = -rho * water.phi_dot[mesh.interface.start + k];
+            let phi_dot_i = if waves.is_some() {
+                self.phi_dot_incident[k]
+            } else {
+                0.0
+            };
+            let ph = -rho * (water.phi_dot[mesh.interface.start + k] + phi_dot_i);
             let ps = -rho * g * o.w_centres[k];
             o.p_hydrodynamic[k] = ph;
             o.p_hydrostatic[k] = ps;
@@ -189,16 +213,51 @@ impl LineObservation {
             - st.constant_load_floating.dot(&x.rows(nl, n - nl));
         let mut wk = 0.0;
         let mut fs = 0.0;
+        // With waves the water state is the disturbance: on the structure
+        // ∂φ_D/∂n = V_n − u_I.
+        let st0 = mesh.structure_range().start;
+        let mut source_power = 0.0;
         for (i, el) in mesh.elements.iter().enumerate() {
+            let u_i = if waves.is_some() && el.kind != ElementKind::FreeSurface {
+                let u = self.u_incident[i - st0];
+                source_power += water.phi_dot[i] * u * el.length;
+                u
+            } else {
+                0.0
+            };
             let dphi_dn = match el.kind {
                 ElementKind::FreeSurface => {
                     fs += water.phi_dot[i] * water.phi_dot[i] * el.length;
                     -water.phi_ddot[i] / g
                 }
-                ElementKind::Interface => o.w_dot_centres[i - mesh.interface.start],
-                ElementKind::Side => 0.0,
+                ElementKind::Interface => o.w_dot_centres[i - mesh.interface.start] - u_i,
+                ElementKind::Side => -u_i,
             };
             wk += water.phi[i] * dphi_dn * el.length;
+        }
+        if let Some(wv) = waves {
+            // The incident waves' work: the Froude–Krylov load's over ΔQ (the
+            // form Newmark balances), the source power's by the trapezoid.
+            std::mem::swap(&mut self.froude_krylov, &mut self.froude_krylov_prev);
+            self.froude_krylov.resize(n - nl, 0.0);
+            wv.froude_krylov.rate(t, &mut self.froude_krylov);
+            let work = if step > 0 {
+                let mut fk = 0.0;
+                for (k, (f0, f1)) in self
+                    .froude_krylov_prev
+                    .iter()
+                    .zip(&self.froude_krylov)
+                    .enumerate()
+                {
+                    fk -= 0.5 * (f0 + f1) * (xs[nl + k] - prev_x[nl + k]);
+                }
+                let source = -rho * 0.5 * m.scheme.dt * (self.source_power + source_power);
+                obs.energy.incident_work.unwrap_or(0.0) + fk + source
+            } else {
+                0.0
+            };
+            e.incident_work = Some(work);
+            self.source_power = source_power;
         }
         // The zone (D12): φ_n = −(φ̈ + N₁φ̇ + N₀φ)/g on its elements; it
         // takes (ρ/g)∫(N₁φ̇² + N₀φφ̇) from the water.
@@ -312,6 +371,9 @@ impl LineObservation {
             - e.lift_work;
         if let Some(z) = e.zone_absorbed {
             e.residual += z;
+        }
+        if let Some(w) = e.incident_work {
+            e.residual -= w;
         }
         obs.energy = e;
     }

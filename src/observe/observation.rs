@@ -71,11 +71,17 @@ pub struct Energy {
     /// absent without a zone.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub zone_absorbed: Option<f64>,
+    /// Work done by the incident waves on the platform and the disturbance
+    /// so far: ∫ −ρ ∫_S (φ̇_I V_n + φ̇_D ∂φ_I/∂n) dl dt, the Froude–Krylov
+    /// pressure's work on the structure and the incident normal velocity's
+    /// on the disturbance (J per unit width); absent in calm water.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub incident_work: Option<f64>,
     /// Sum of the stored terms.
     pub total: f64,
     /// total − total(0) + dissipated (damper and scheme) − contact work −
-    /// switching − lift work + zone absorbed: zero for an exact
-    /// energy-consistent scheme.
+    /// switching − lift work + zone absorbed − incident work: zero for an
+    /// exact energy-consistent scheme.
     pub residual: f64,
 }
 
@@ -199,6 +205,10 @@ pub struct Observation {
     pub landing_z: f64,
     /// Energies.
     pub energy: Energy,
+    /// The incident waves' elevation on every free-surface element (m),
+    /// in /mesh order; empty in calm water. The disturbance's is −φ̇/g of
+    /// the water state.
+    pub eta_incident: Vec<f64>,
 }
 
 impl Observation {
@@ -260,6 +270,7 @@ impl Observation {
             events,
             landing_z,
             energy,
+            eta_incident,
         } = self;
         *step = src.step;
         *t = src.t;
@@ -297,5 +308,6 @@ impl Observation {
         events.clone_from(&src.events);
         *landing_z = src.landing_z;
         *energy = src.energy;
+        eta_incident.clone_from(&src.eta_incident);
     }
 }

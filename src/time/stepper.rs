@@ -287,7 +287,7 @@ impl<'m> Stepper<'m> {
 
         // The water's history h(t) and its load C_d h_S on the modes.
         let water: &dyn Hydrodynamics = &m.water;
-        water.history(&self.water, &self.xd.as_slice()[nl..], &mut self.work);
+        water.history(&self.water, &self.xd.as_slice()[nl..], t, &mut self.work);
         water.history_load(&mut self.work, &mut self.cdh);
 
         // Right side of A.12 without the gear: R + M̃(m6 x + m7 ẋ + m8 ẍ)
@@ -517,7 +517,7 @@ impl<'m> Stepper<'m> {
         let st = &m.structure;
         let nl = st.n_landing();
         let water: &dyn Hydrodynamics = &m.water;
-        water.load(&self.water, &mut self.cd_old);
+        water.load(&self.water, t, &mut self.cd_old);
         for i in 0..st.dim() {
             self.resid[i] = st.mass[i] * self.xdd[i] + st.stiffness[i] * self.x[i];
         }

@@ -94,6 +94,9 @@ pub struct CheckReport {
     /// The water's depth and its critical speeds (D13), if it is finite.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub depth: Option<DepthReport>,
+    /// The incident waves, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub waves: Option<crate::tools::wave_report::WaveReport>,
     /// What looks implausible (the run is not refused), see [`warnings`].
     pub warnings: Vec<Warning>,
 }
@@ -396,6 +399,7 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
         }
     }
     depth_warnings(c, &mut out);
+    crate::tools::wave_report::wave_warnings(c, ZONE_BAND, &mut out);
     plausibility_warnings(c, &mut out);
     if let Some(ax) = c.touchdown.ax.filter(|&a| a > 0.0) {
         out.push(Warning {
@@ -629,6 +633,7 @@ impl CheckReport {
             kernel_growth_rate,
             absorbing_zone,
             depth: depth_report(c),
+            waves: crate::tools::wave_report::wave_report(c),
             warnings: warnings(c),
         }
     }
@@ -689,6 +694,9 @@ impl fmt::Display for CheckReport {
                     format!("touchdown speed {} m/s", sig(d.touchdown_speed, 4))
                 }
             )?;
+        }
+        if let Some(w) = &self.waves {
+            writeln!(f, "{}", w.line())?;
         }
         if let Some(z) = &self.absorbing_zone {
             writeln!(

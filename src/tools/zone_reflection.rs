@@ -82,7 +82,7 @@ pub fn forced_heave(
         let w_dot = amp * (r * omega * (omega * t).cos() + rd * (omega * t).sin());
         q_dot_old.copy_from_slice(&q_dot);
         q_dot[0] = 2.0 * w_dot;
-        water.history(&state, &q_dot_old, &mut work);
+        water.history(&state, &q_dot_old, t, &mut work);
         water.advance(&mut state, &q_dot, &mut work);
         if step > sample_from {
             let (cs, sn) = ((omega * t).cos(), (omega * t).sin());

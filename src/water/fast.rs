@@ -231,6 +231,8 @@ pub struct FastSetup {
     pub history: FastHistory,
     /// C = M⁻¹ G̃, joined (N × M_f).
     pub c: Mat<f64>,
+    /// M⁻¹ B of the `forcing` columns B (N × any), if given.
+    pub forced: Option<Mat<f64>>,
     /// The consistent start's map Q̈(0) → Φ̇ on the structure's elements.
     pub added_mass_map: Mat<f64>,
 }
@@ -255,8 +257,9 @@ pub struct FastWork {
 impl FastHistory {
     /// Build for `mesh` with `kernel` (its length R0 and any bed), gravity (m/s²), the
     /// time scheme, G̃ (N × M_f), whether the consistent start's
-    /// added-mass map is wanted and the absorbing zone's columns with their
-    /// extra scale e_j (column j of G scaled by w4 + e_j, D12).
+    /// added-mass map is wanted, the absorbing zone's columns with their
+    /// extra scale e_j (column j of G scaled by w4 + e_j, D12) and any
+    /// further right sides to solve M x = b for (the incident waves').
     pub fn build(
         mesh: &Mesh,
         kernel: &Kernel,
@@ -265,6 +268,7 @@ impl FastHistory {
         gtilde: &Mat<f64>,
         consistent_start: bool,
         zone: Option<(&[usize], Vec<f64>)>,
+        forcing: Option<&Mat<f64>>,
     ) -> Result<FastSetup, FastError> {
         applicability(mesh).map_err(FastError::Inapplicable)?;
         let n = mesh.len();
@@ -437,31 +441,42 @@ impl FastHistory {
             blocks.push((ks, p[k].clone()));
         }
 
-        // C = M⁻¹ G̃ by the same elimination, block by block.
+        // M⁻¹ B by the same elimination, block by block: C = M⁻¹ G̃, and
+        // the incident waves' forcing where there are waves.
+        let solve_m = |rhs: &Mat<f64>| -> Mat<f64> {
+            let (b_sym, b_anti) = mirror.split_columns(rhs);
+            let b = [&b_sym, &b_anti];
+            let ncol = rhs.ncols();
+            let b_f: Vec<Mat<f64>> = (0..2)
+                .map(|k| Mat::from_fn(nf, ncol, |i, j| b[k][(i, j)]))
+                .collect();
+            let tf = solve_a([&b_f[0], &b_f[1]]);
+            let mut out = Vec::new();
+            for k in 0..2 {
+                let nb = sizes[k];
+                let ns = nb - nf;
+                let mt = product(m_sf[k].as_ref(), tf[k].as_ref());
+                let rhs = Mat::from_fn(ns, ncol, |i, j| b[k][(nf + i, j)] - mt[(i, j)]);
+                let ys = schur[k].solve(rhs.as_ref());
+                let py = product(blocks[k].1.as_ref(), ys.as_ref());
+                out.push(Mat::from_fn(nb, ncol, |i, j| {
+                    if i < nf {
+                        tf[k][(i, j)] - py[(i, j)]
+                    } else {
+                        ys[(i - nf, j)]
+                    }
+                }));
+            }
+            mirror.join_columns(&out[0], &out[1])
+        };
+        let c = solve_m(gtilde);
+        let forced = forcing.map(solve_m);
         let (gt_sym, gt_anti) = mirror.split_columns(gtilde);
         let gt = [&gt_sym, &gt_anti];
         let nmodes = gtilde.ncols();
         let gt_f: Vec<Mat<f64>> = (0..2)
             .map(|k| Mat::from_fn(nf, nmodes, |i, j| gt[k][(i, j)]))
             .collect();
-        let tf = solve_a([&gt_f[0], &gt_f[1]]);
-        let mut c_blocks = Vec::new();
-        for k in 0..2 {
-            let nb = sizes[k];
-            let ns = nb - nf;
-            let mt = product(m_sf[k].as_ref(), tf[k].as_ref());
-            let rhs = Mat::from_fn(ns, nmodes, |i, j| gt[k][(nf + i, j)] - mt[(i, j)]);
-            let ys = schur[k].solve(rhs.as_ref());
-            let py = product(blocks[k].1.as_ref(), ys.as_ref());
-            c_blocks.push(Mat::from_fn(nb, nmodes, |i, j| {
-                if i < nf {
-                    tf[k][(i, j)] - py[(i, j)]
-                } else {
-                    ys[(i - nf, j)]
-                }
-            }));
-        }
-        let c = mirror.join_columns(&c_blocks[0], &c_blocks[1]);
 
         // Consistent start: A_c = [G_free | H_structure], FF block (T ± K)/g.
         let st = mesh.structure_range();
@@ -529,6 +544,7 @@ impl FastHistory {
                 }),
             },
             c,
+            forced,
             added_mass_map,
         })
     }

@@ -31,6 +31,8 @@ use crate::water::bem::{Mirror, MirrorLayers};
 use crate::water::fast::{FastError, FastHistory, FastWork};
 use crate::water::green::Kernel;
 use crate::water::gtilde::{gtilde_by_products_with, gtilde_with};
+use crate::water::incident::IncidentWaves;
+use crate::water::line_waves::{forcing, structure_normal_velocity, LineWaves};
 use crate::water::mesh::Mesh;
 use crate::water::zone::ZoneRates;
 use crate::water::{Hydrodynamics, WaterState, WaterWork};
@@ -48,6 +50,8 @@ pub struct LineWork {
     pub h: Vec<f64>,
     /// h on the interface elements.
     h_interface: Vec<f64>,
+    /// The time of the step `history` prepared (s).
+    t: f64,
     w_full: Vec<f64>,
     w_sym: Vec<f64>,
     w_anti: Vec<f64>,
@@ -211,6 +215,9 @@ pub struct LineWater {
     pub added_mass_map: Mat<f64>,
     /// The absorbing zone's rates (D12), if there is one.
     pub zone: Option<ZoneRates>,
+    /// The incident waves, if any: the disturbance's forcing and the
+    /// Froude–Krylov load (src/water/line_waves.rs).
+    pub waves: Option<LineWaves>,
 }
 
 /// Why the water operator could not be built.
@@ -254,6 +261,20 @@ impl LineWater {
             density * modes.integral(m, e.start[0], e.end[0])
         });
         let mirror = Mirror { n: mesh.len() };
+        // Incident waves: u_I on the structure and the boundary equation's
+        // right side −S_S u_I, solved with G̃ below.
+        let incident = c.waves.as_ref().map(|w| {
+            let field = IncidentWaves::new(w, gravity, c.water.depth);
+            let u = structure_normal_velocity(&field, &mesh);
+            let b = forcing(&mesh, &kernel, &u);
+            (field, u, b)
+        });
+        let waves_of = |solved: Option<Mat<f64>>, mesh: &Mesh| {
+            incident
+                .clone()
+                .zip(solved)
+                .map(|((field, u, _), x)| LineWaves::new(field, u, x, &cd, mesh))
+        };
         let zone = c
             .water
             .absorbing_zone
@@ -277,7 +298,9 @@ impl LineWater {
                 consistent_start,
                 zone.as_ref()
                     .map(|z| (z.left.as_slice(), z.column_extra(scheme.a1))),
+                incident.as_ref().map(|(_, _, b)| b),
             )?;
+            let waves = waves_of(fast.forced, &mesh);
             return Ok(LineWater {
                 c_split: CSplit::new(&fast.c, modes, &mirror, mesh.free_per_side),
                 mesh,
@@ -292,14 +315,26 @@ impl LineWater {
                 cd,
                 added_mass_map: fast.added_mass_map,
                 zone,
+                waves,
             });
         }
         let layers = MirrorLayers::with_kernel(&mesh, &kernel);
         let (gt_sym, gt_anti) = mirror.split_columns(&gtilde);
+        let (b_sym, b_anti) = match &incident {
+            Some((_, _, b)) => {
+                let (s, a) = mirror.split_columns(b);
+                (Some(s), Some(a))
+            }
+            None => (None, None),
+        };
 
         // One symmetry block: M = w4 G + a1 H, EG and C = E G̃; and the
         // consistent-start matrix A = [G_free | H_structure].
-        let block = |single: &Mat<f64>, double: &Mat<f64>, gt: &Mat<f64>, name: &'static str| {
+        let block = |single: &Mat<f64>,
+                     double: &Mat<f64>,
+                     gt: &Mat<f64>,
+                     b: Option<&Mat<f64>>,
+                     name: &'static str| {
             let m = single.nrows();
             let g_free = Mat::from_fn(m, nf, |i, j| single[(i, j)] / gravity);
             let mm = Mat::from_fn(m, m, |i, j| {
@@ -313,6 +348,7 @@ impl LineWater {
             let lu = Lu::new(mm).ok_or(WaterError::Singular(name))?;
             let eg = lu.solve(g_free.as_ref());
             let c = lu.solve(gt.as_ref());
+            let forced = b.map(|b| lu.solve(b.as_ref()));
             // Only the consistent start (D2) needs the added-mass map.
             let s = if consistent_start {
                 let a = Mat::from_fn(m, m, |i, j| {
@@ -328,7 +364,7 @@ impl LineWater {
             } else {
                 Mat::zeros(m, gt.ncols())
             };
-            Ok::<_, WaterError>((eg, c, s))
+            Ok::<_, WaterError>((eg, c, s, forced))
         };
         let (sym, anti) = rayon::join(
             || {
@@ -336,6 +372,7 @@ impl LineWater {
                     &layers.single_sym,
                     &layers.double_sym,
                     &gt_sym,
+                    b_sym.as_ref(),
                     "a4 G + a1 H (symmetric)",
                 )
             },
@@ -344,13 +381,16 @@ impl LineWater {
                     &layers.single_anti,
                     &layers.double_anti,
                     &gt_anti,
+                    b_anti.as_ref(),
                     "a4 G + a1 H (antisymmetric)",
                 )
             },
         );
-        let (eg_sym, c_sym, s_sym) = sym?;
-        let (eg_anti, c_anti, s_anti) = anti?;
+        let (eg_sym, c_sym, s_sym, f_sym) = sym?;
+        let (eg_anti, c_anti, s_anti, f_anti) = anti?;
         drop(layers);
+        let forced = f_sym.zip(f_anti).map(|(s, a)| mirror.join_columns(&s, &a));
+        let waves = waves_of(forced, &mesh);
         let c = mirror.join_columns(&c_sym, &c_anti);
         let s_full = mirror.join_columns(&s_sym, &s_anti);
         let st = mesh.structure_range();
@@ -369,6 +409,7 @@ impl LineWater {
             cd,
             added_mass_map,
             zone,
+            waves,
         })
     }
 
@@ -427,6 +468,7 @@ impl LineWater {
             },
             h: vec![0.0; n],
             h_interface: vec![0.0; self.mesh.interface.len()],
+            t: 0.0,
             w_full: vec![0.0; n],
             w_sym: vec![0.0; nf],
             w_anti: vec![0.0; nf],
@@ -440,10 +482,12 @@ impl LineWater {
         }
     }
 
-    /// h(t) and v from the previous state (A.5 without the C Q̇ term);
-    /// `q_dot` is the previous step's Q̇ (it enters only where the scheme
-    /// weighs old values, r ≠ 0).
-    pub fn history(&self, s: &WaterState, q_dot: &[f64], w: &mut LineWork) {
+    /// h(t) and v from the previous state (A.5 without the C Q̇ term) for
+    /// the step to time `t`; `q_dot` is the previous step's Q̇ (it enters
+    /// only where the scheme weighs old values, r ≠ 0). Incident waves add
+    /// the disturbance they force, at t (and r times it at t − Δt).
+    pub fn history(&self, s: &WaterState, q_dot: &[f64], t: f64, w: &mut LineWork) {
+        w.t = t;
         let sc = &self.scheme;
         let n = self.len();
         let nf = self.mesh.free_per_side;
@@ -505,6 +549,12 @@ impl LineWater {
                 *h += sc.r * a;
             }
         }
+        if let Some(waves) = &self.waves {
+            waves.response.add_value(t, 1.0, &mut w.h);
+            if old {
+                waves.response.add_value(t - sc.dt, sc.r, &mut w.h);
+            }
+        }
     }
 
     /// Complete the step: Φ̇ = C Q̇ + h, then Φ (A.3) and Φ̈ (A.4).
@@ -548,8 +598,8 @@ impl Hydrodynamics for LineWater {
         WaterWork::new(self.line_work())
     }
 
-    fn history(&self, s: &WaterState, q_dot_old: &[f64], work: &mut WaterWork) {
-        LineWater::history(self, s, q_dot_old, work.get_mut());
+    fn history(&self, s: &WaterState, q_dot_old: &[f64], t: f64, work: &mut WaterWork) {
+        LineWater::history(self, s, q_dot_old, t, work.get_mut());
     }
 
     fn history_load(&self, work: &mut WaterWork, out: &mut [f64]) {
@@ -557,14 +607,20 @@ impl Hydrodynamics for LineWater {
         w.h_interface
             .copy_from_slice(&w.h[self.mesh.interface.clone()]);
         self.cd_times(&w.h_interface, out);
+        if let Some(waves) = &self.waves {
+            waves.froude_krylov.add_rate(w.t, 1.0, out);
+        }
     }
 
     fn advance(&self, s: &mut WaterState, q_dot: &[f64], work: &mut WaterWork) {
         LineWater::advance(self, s, q_dot, work.get_mut());
     }
 
-    fn load(&self, s: &WaterState, out: &mut [f64]) {
+    fn load(&self, s: &WaterState, t: f64, out: &mut [f64]) {
         self.cd_times(&s.phi_dot[self.mesh.interface.clone()], out);
+        if let Some(waves) = &self.waves {
+            waves.froude_krylov.add_rate(t, 1.0, out);
+        }
     }
 
     fn damping(&self) -> DMatrix<f64> {

@@ -15,7 +15,9 @@ pub mod fast_bed;
 pub mod fast_surface;
 pub mod green;
 pub mod gtilde;
+pub mod incident;
 pub mod line;
+pub mod line_waves;
 pub mod mesh;
 pub mod stability;
 pub mod steady;
@@ -93,19 +95,23 @@ pub trait Hydrodynamics: Send + Sync {
     /// Scratch for [`Hydrodynamics::history`] and [`Hydrodynamics::advance`].
     fn work(&self) -> WaterWork;
 
-    /// h(t) from the state of the previous step into `work`; `q_dot_old` is
-    /// that step's Q̇ (it enters only where the scheme weighs old values).
-    fn history(&self, s: &WaterState, q_dot_old: &[f64], work: &mut WaterWork);
+    /// h(t) for the step to time `t` from the state of the previous step
+    /// into `work`; `q_dot_old` is that step's Q̇ (it enters only where the
+    /// scheme weighs old values). Known forcing (incident waves) is part
+    /// of h.
+    fn history(&self, s: &WaterState, q_dot_old: &[f64], t: f64, work: &mut WaterWork);
 
-    /// C_d h_S of the history in `work` (N/m per unit width and mode).
+    /// C_d h_S of the history in `work`, with the Froude–Krylov load of
+    /// any incident waves at its time (N/m per unit width and mode).
     fn history_load(&self, work: &mut WaterWork, out: &mut [f64]);
 
     /// Complete the step with the new modal velocity `q_dot`: Φ̇ = C Q̇ + h,
     /// then Φ and Φ̈ by the scheme's rules.
     fn advance(&self, s: &mut WaterState, q_dot: &[f64], work: &mut WaterWork);
 
-    /// C_d Φ̇_S of a state: the (negated) water load on the modes.
-    fn load(&self, s: &WaterState, out: &mut [f64]);
+    /// C_d Φ̇_S of a state at time `t` (with any incident waves'
+    /// Froude–Krylov part): the (negated) water load on the modes.
+    fn load(&self, s: &WaterState, t: f64, out: &mut [f64]);
 
     /// C_d C_S (M_f × M_f, kg/s per unit width): what the new Q̇ adds to
     /// the water's load.

@@ -122,7 +122,10 @@ fn format_versions_differ_without_the_runs_differing() {
             assert_eq!(fields.contains(&"/summary.peaks"), version == 1);
             for ch in changes {
                 let since = ch["since"].as_u64().unwrap() as u32;
-                assert!(since > version && since <= 3, "{ch}");
+                assert!(
+                    since > version && since <= landing_fsi::archive::FORMAT_VERSION,
+                    "{ch}"
+                );
             }
             for t in r["topics"].as_array().unwrap() {
                 assert!(t["fields_only_in_a"].as_array().unwrap().is_empty(), "{t}");
@@ -137,7 +140,7 @@ fn format_versions_differ_without_the_runs_differing() {
         assert_eq!(out.status.code(), Some(0));
         let t = text(&out);
         assert!(
-            t.contains(&format!("format    A version {version}, B version 3:")),
+            t.contains(&format!("format    A version {version}, B version 4:")),
             "{t}"
         );
         assert!(

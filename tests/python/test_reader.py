@@ -101,7 +101,7 @@ def test_config_and_metadata(small_archive):
         config = next(a for a in reader.iter_attachments() if a.name == "config.json").data
     assert run.metadata == dict(meta)
     assert run.config == json.loads(config)
-    assert run.format_version == 3
+    assert run.format_version == 4
     assert run.config["time"]["end"] == 0.25
 
 
@@ -318,11 +318,11 @@ def _as_version(src, dst, version):
     return dst
 
 
-def test_format_versions_1_to_3_are_read_and_4_refused(small_archive, binary, tmp_path):
+def test_format_versions_1_to_4_are_read_and_5_refused(small_archive, binary, tmp_path):
     from landing_replay import archive
 
     want = read_archive(small_archive).field("/gear", "force_over_f0")
-    for version in (1, 2, 3):
+    for version in (1, 2, 3, 4):
         p = _as_version(small_archive, tmp_path / f"v{version}.mcap", version)
         run = read_archive(p)
         assert run.format_version == version
@@ -331,10 +331,10 @@ def test_format_versions_1_to_3_are_read_and_4_refused(small_archive, binary, tm
         # and by the Rust tools
         assert subprocess.run([binary, "verify", p], capture_output=True).returncode == 0
         assert subprocess.run([binary, "info", p], capture_output=True).returncode == 0
-    p = _as_version(small_archive, tmp_path / "v4.mcap", 4)
-    with pytest.raises(ArchiveError, match="format version 4; this reader reads versions 1, 2 and 3"):
+    p = _as_version(small_archive, tmp_path / "v5.mcap", 5)
+    with pytest.raises(ArchiveError, match="format version 5; this reader reads versions 1, 2, 3 and 4"):
         read_archive(p)
-    with pytest.raises(ArchiveError, match="format version 4; this replay reads versions 1, 2 and 3"):
+    with pytest.raises(ArchiveError, match="format version 5; this replay reads versions 1, 2, 3 and 4"):
         archive.read(str(p))
 
 

@@ -721,8 +721,8 @@ BAD = {
     "foreign mcap": (lambda src, p: _foreign(p / "ros.mcap"), "not a landing-fsi archive (MCAP profile 'ros1')"),
     "no metadata": (lambda src, p: _rewrite(src, p / "bare.mcap", drop_metadata=True),
                     "not a landing-fsi archive (no 'landing-fsi' metadata record)"),
-    "format version 4": (lambda src, p: _rewrite(src, p / "v4.mcap", metadata={"format_version": "4"}),
-                         "archive format version 4; this replay reads versions 1, 2 and 3"),
+    "format version 5": (lambda src, p: _rewrite(src, p / "v5.mcap", metadata={"format_version": "5"}),
+                         "archive format version 5; this replay reads versions 1, 2, 3 and 4"),
     "truncated before any step": (
         lambda src, p: _write(p / "cut.mcap", src.read_bytes()[:5000]),
         "truncated"),
@@ -740,10 +740,10 @@ def test_a_file_that_cannot_be_replayed_is_one_line_and_exit_2(case, small_archi
 
 
 def test_a_wrong_format_version_in_the_compared_file_is_refused_too(small_archive, tmp_path):
-    v4 = _rewrite(small_archive, tmp_path / "v4.mcap", metadata={"format_version": "4"})
-    out = replay(small_archive, "--compare", v4, "--save", tmp_path / "out.rrd")
+    v5 = _rewrite(small_archive, tmp_path / "v5.mcap", metadata={"format_version": "5"})
+    out = replay(small_archive, "--compare", v5, "--save", tmp_path / "out.rrd")
     assert out.returncode == 2
-    one_line_error(out, v4, "format version 4")
+    one_line_error(out, v5, "format version 5")
 
 
 def _chunks_before(path, cut):
