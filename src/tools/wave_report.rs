@@ -94,10 +94,7 @@ impl WaveReport {
                 sig(self.period, 6),
                 self.components,
                 sig(self.shortest_period, 4),
-                sig(
-                    2.0 * PI / (2.0 * PI / self.period * crate::water::incident::SEA_BAND.0),
-                    4
-                )
+                sig(self.period / crate::water::incident::SEA_BAND.0, 4)
             )
         };
         format!(

@@ -266,14 +266,13 @@ impl LineWater {
         let incident = c.waves.as_ref().map(|w| {
             let field = IncidentWaves::new(w, gravity, c.water.depth);
             let u = structure_normal_velocity(&field, &mesh);
-            let b = forcing(&mesh, &kernel, &u);
-            (field, u, b)
+            (field, u)
         });
+        let forcing_rhs = incident.as_ref().map(|(_, u)| forcing(&mesh, &kernel, u));
         let waves_of = |solved: Option<Mat<f64>>, mesh: &Mesh| {
             incident
-                .clone()
                 .zip(solved)
-                .map(|((field, u, _), x)| LineWaves::new(field, u, x, &cd, mesh))
+                .map(|((field, u), x)| LineWaves::new(field, u, x, &cd, mesh))
         };
         let zone = c
             .water
@@ -298,7 +297,7 @@ impl LineWater {
                 consistent_start,
                 zone.as_ref()
                     .map(|z| (z.left.as_slice(), z.column_extra(scheme.a1))),
-                incident.as_ref().map(|(_, _, b)| b),
+                forcing_rhs.as_ref(),
             )?;
             let waves = waves_of(fast.forced, &mesh);
             return Ok(LineWater {
@@ -320,8 +319,8 @@ impl LineWater {
         }
         let layers = MirrorLayers::with_kernel(&mesh, &kernel);
         let (gt_sym, gt_anti) = mirror.split_columns(&gtilde);
-        let (b_sym, b_anti) = match &incident {
-            Some((_, _, b)) => {
+        let (b_sym, b_anti) = match &forcing_rhs {
+            Some(b) => {
                 let (s, a) = mirror.split_columns(b);
                 (Some(s), Some(a))
             }

@@ -87,20 +87,12 @@ impl LineWaves {
         cd: &Mat<f64>,
         mesh: &Mesh,
     ) -> LineWaves {
+        // Free-surface centres lie on Z = 0, the interface's at the draft.
         let centres = |kind: ElementKind| -> Vec<[f64; 2]> {
             mesh.elements
                 .iter()
                 .filter(|e| e.kind == kind)
-                .map(|e| {
-                    [
-                        e.centre[0],
-                        if kind == ElementKind::FreeSurface {
-                            0.0
-                        } else {
-                            e.centre[1]
-                        },
-                    ]
-                })
+                .map(|e| e.centre)
                 .collect()
         };
         let interface_potential = field.potential_harmonics(&centres(ElementKind::Interface));
