@@ -5,6 +5,7 @@ Reads archives only (never simulates). Usage:
 
     scripts/figures.py --paper P.mcap --car C.mcap --sweeps DIR -o OUT
     scripts/figures.py --envelope RUN.mcap -o OUT
+    scripts/figures.py --rao SWEEP_DIR -o OUT
 
 `--paper` is a run of examples/paper-7.2.json (Figs. 5, 7, 8, 12, 17, 18, 19),
 `--car` a run of examples/car-running-7.1.json (Fig. 4), and `--sweeps` a
@@ -16,6 +17,10 @@ the three may be left out; the figures it feeds are then skipped.
 draws the envelopes of /summary along the floating beam (the largest and
 smallest W/d, M/(F₀d), V/F₀ and Ẅ/g over the run at every output point and
 element centre), the overall extremes marked with their place and time.
+`--rao` is the folder of a sweep over `waves.period` of regular waves (e.g.
+examples/sweep-platform-300m-waves.json): OUT/rao.png draws |W|/a along the
+deck for each period and at its ends and middle against the period
+(scripts/rao_figure.py).
 
 Each figure has a `data_figN(...)` function that takes what it needs from the
 archive(s) and returns a dict of arrays, and a `figN(out, **data)` function
@@ -50,6 +55,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from landing_replay import ArchiveError, read_archive  # noqa: E402
+import rao_figure  # noqa: E402
 
 PAPER_TIMES = (1.0, 2.0, 3.0, 4.0, 5.0)
 EARLY_TIMES = (0.2, 0.4, 0.6, 0.8)  # Fig. 8: "before 1 s" (the paper's exact instants are not read off)
@@ -774,7 +780,8 @@ def schemes(out, names, t, fd, p) -> dict:
     return {"names": names}
 
 
-def draw_all(out, paper=None, car=None, sweeps=None, envelope_run=None, gear_run=None, force=False) -> list[pathlib.Path]:
+def draw_all(out, paper=None, car=None, sweeps=None, envelope_run=None, gear_run=None, force=False,
+             rao_sweep=None) -> list[pathlib.Path]:
     """Every figure the given archives feed, into folder `out`; the PNGs written.
 
     Existing PNGs among them are kept (`Exists` names them, nothing drawn)
@@ -790,6 +797,8 @@ def draw_all(out, paper=None, car=None, sweeps=None, envelope_run=None, gear_run
         planned.append("envelope")
     if gear_run:
         planned.append("gear")
+    if rao_sweep:
+        planned.append("rao")
     if sweeps:
         planned += [n for folder, figs in SWEEPS.items()
                     if (pathlib.Path(sweeps) / folder / "index.json").exists() for n in figs]
@@ -817,6 +826,12 @@ def draw_all(out, paper=None, car=None, sweeps=None, envelope_run=None, gear_run
         go("envelope", data_envelope(load(envelope_run)))
     if gear_run:
         go("gear", data_gear(load(gear_run)))
+    if rao_sweep:
+        data = rao_figure.data_rao(load_sweep(rao_sweep), times_of, interface_x)
+        path = out / "rao.png"
+        rao_figure.rao(path, save=_save, plt=plt, **data)
+        written.append(path)
+        print(f"figures: {path}")
     if sweeps:
         for folder, figs in SWEEPS.items():
             d = pathlib.Path(sweeps) / folder
@@ -836,18 +851,23 @@ def main(argv=None) -> int:
     ap.add_argument("--sweeps", help="folder of sweep folders (floating-stiffness/, gear-stiffness/, ...)")
     ap.add_argument("--envelope", metavar="RUN.mcap", help="any run's archive: envelopes along the floating beam")
     ap.add_argument("--gear", metavar="RUN.mcap", help="any run's archive (format 2): each gear unit's force and the deck under it")
+    ap.add_argument("--rao", metavar="SWEEP_DIR", help="a sweep over waves.period of regular waves: the RAO along the deck and against T")
     ap.add_argument("-o", "--output", default="figures", help="output folder (default: figures)")
     ap.add_argument("--force", action="store_true", help="overwrite existing PNGs (default: keep them, draw nothing)")
     a = ap.parse_args(argv)
-    if not (a.paper or a.car or a.sweeps or a.envelope or a.gear):
-        ap.error("give at least one of --paper, --car, --sweeps, --envelope, --gear")
+    if not (a.paper or a.car or a.sweeps or a.envelope or a.gear or a.rao):
+        ap.error("give at least one of --paper, --car, --sweeps, --envelope, --gear, --rao")
     try:
-        draw_all(a.output, a.paper, a.car, a.sweeps, a.envelope, a.gear, force=a.force)
+        draw_all(a.output, a.paper, a.car, a.sweeps, a.envelope, a.gear, force=a.force, rao_sweep=a.rao)
     except Exists as e:
         print(f"figures: {e}", file=sys.stderr)
         return 2
     except ArchiveError as e:
         print(f"figures: {e}", file=sys.stderr)
+        return 2
+    except ValueError as e:
+        # --rao: a case not in regular waves, or too short.
+        print(f"figures: {a.rao}: {e}", file=sys.stderr)
         return 2
     except KeyError as e:
         # A topic or field the archive does not hold (e.g. run with --topics).

@@ -74,3 +74,39 @@ def test_a_wave_run_replays_to_a_recording(binary, tmp_path):
     r = subprocess.run([ROOT / "scripts" / "replay", out, "--save", rrd], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert rrd.stat().st_size > 10_000
+
+
+def test_rao_figure_of_a_period_sweep_agrees_with_landing_fsi_rao(binary, tmp_path):
+    """figures.py --rao draws a sweep over waves.period; its first harmonic,
+    computed in numpy, is `landing-fsi rao`'s (Rust) to 1e-9 of the largest."""
+    config = json.loads((ROOT / "examples" / "paper-7.2.json").read_text())
+    config["water"].update(free_surface_elements_per_side=100, wetted_surface="closed",
+                           absorbing_zone={"length": 10.0})
+    config["water"].pop("log_kernel_length")
+    config["waves"] = {"kind": "regular", "amplitude": 0.01, "period": 1.5}
+    config["time"]["end"] = 12.0
+    (tmp_path / "base.json").write_text(json.dumps(config))
+    sweep = {"base": "base.json", "cases": [{"name": f"T{p}", "set": {"waves.period": p}} for p in (1.0, 1.5, 2.0)],
+             "archive": {"no_free_surface": True}}
+    (tmp_path / "sweep.json").write_text(json.dumps(sweep))
+    subprocess.run([binary, "sweep", tmp_path / "sweep.json", "-o", tmp_path / "sweep", "--force"], check=True,
+                   capture_output=True)
+    out = subprocess.run([sys.executable, ROOT / "scripts" / "figures.py", "--rao", tmp_path / "sweep", "-o",
+                          tmp_path / "fig"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "fig" / "rao.png").stat().st_size > 10_000
+
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import figures
+    import rao_figure
+
+    data = rao_figure.data_rao(figures.load_sweep(tmp_path / "sweep"), figures.times_of, figures.interface_x)
+    assert list(data["periods"]) == [1.0, 1.5, 2.0]
+    for period, row in zip(data["periods"], data["along"]):
+        name = {1.0: "T1.0", 1.5: "T1.5", 2.0: "T2.0"}[period]
+        r = subprocess.run([binary, "rao", tmp_path / "sweep" / f"{name}.mcap", "--json"], capture_output=True, text=True)
+        assert r.returncode in (0, 1), r.stderr
+        rust = np.array([p["amplitude"] for p in json.loads(r.stdout)["centres"]])
+        assert np.abs(row - rust).max() <= 1e-9 * rust.max()
+    # The periods differ in their response: the figure shows something.
+    assert np.abs(data["along"][0] - data["along"][2]).max() > 0.05
