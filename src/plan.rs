@@ -80,7 +80,9 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
         .output
         .floating_points
         .get_or_insert_with(|| vec![-half, -0.5 * half, 0.0, 0.5 * half, half]);
-    config.output.landing_points.get_or_insert(21);
+    // No aircraft, no landing-beam output points.
+    let landing_points = if config.has_aircraft() { 21 } else { 0 };
+    config.output.landing_points.get_or_insert(landing_points);
     Ok(config)
 }
 
@@ -138,6 +140,9 @@ pub fn written(config: &Config) -> Config {
     }
     if tm.rho_infinity == Some(DEFAULT_RHO_INFINITY) {
         tm.rho_infinity = None;
+    }
+    if !c.has_aircraft() && c.output.landing_points == Some(0) {
+        c.output.landing_points = None;
     }
     let (g, depth) = (c.gravity, c.water.depth);
     if let Some(w) = &mut c.waves {

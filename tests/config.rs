@@ -441,6 +441,10 @@ fn schema_required_and_defaults_agree_with_serde() {
             || p == "start"
             // ... and a take-off its phases (a rule: `start` needs a motion).
             || p == "motion"
+            // The aircraft, but for a platform in waves alone (the schema's
+            // oneOf; a rule).
+            || p == "landing_beam"
+            || p == "gear"
             // Each kind of waves its own fields (the schema's if/then), a
             // regular wave its period or wavelength (a rule).
             || [

@@ -493,3 +493,111 @@ fn incident_wave_passes_untouched_and_the_surface_carries_waves() {
     assert!(r.coefficient() < 0.01 && r.misfit < 0.01);
     assert!((r.k / k_exact - 1.0).abs() < 0.005);
 }
+
+/// The platform of [`platform`] in waves alone: no landing_beam, gear or
+/// touchdown.
+fn platform_alone(period: f64) -> Config {
+    let mut doc = serde_json::to_value(landing_fsi::plan::written(
+        &landing_fsi::plan::resolve(platform(period, None)).unwrap(),
+    ))
+    .unwrap();
+    let m = doc.as_object_mut().unwrap();
+    for key in [
+        "landing_beam",
+        "gear",
+        "gear_contact",
+        "touchdown",
+        "output",
+    ] {
+        m.remove(key);
+    }
+    Config::from_json(&doc.to_string()).expect("a platform in waves alone")
+}
+
+/// A platform in waves without an aircraft moves exactly as one whose
+/// aircraft the gear does not hold (a unit with neither spring nor damper:
+/// its row enters with weight 0, so the floating modes do not see the
+/// aircraft at all): W at every element centre within 1e-12 of its peak
+/// at every step (measured: identical, 0.0; the bound allows for the
+/// larger system's inverse to round differently). The archive
+/// has no aircraft topics, and runs without waves or with half an
+/// aircraft are refused, naming the field.
+#[test]
+fn a_platform_in_waves_alone_is_one_with_an_aircraft_it_does_not_carry() {
+    let alone = platform_alone(2.5);
+    assert!(!alone.has_aircraft());
+    let mut carried_by_nothing = platform(2.5, None);
+    if let landing_fsi::config::GearSpec::Single(g) = &mut carried_by_nothing.gear {
+        g.stiffness = 0.0;
+        g.damping = 0.0;
+    }
+    carried_by_nothing.touchdown.settled = false;
+    carried_by_nothing.time.end = 15.0;
+    let mut alone_short = alone.clone();
+    alone_short.time.end = 15.0;
+    let mut runs = Vec::new();
+    for c in [&alone_short, &carried_by_nothing] {
+        let mut w = Vec::new();
+        common::run_with(c, |f: &Frame<'_>| w.extend_from_slice(&f.obs.w_centres));
+        runs.push(w);
+    }
+    let peak = runs[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = runs[0]
+        .iter()
+        .zip(&runs[1])
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    println!("alone against an uncarried aircraft: max |ΔW| = {diff:.3e} of peak {peak:.3e}");
+    assert!(peak > 1e-3);
+    assert!(diff <= 1e-12 * peak, "{diff} of {peak}");
+
+    // The archive: the platform's topics, none of the aircraft's.
+    let dir = common::temp_path("waves", "alone");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = dir.join("alone.json");
+    alone_short.time.end = 1.0;
+    std::fs::write(&cfg, serde_json::to_string(&alone_short).unwrap()).unwrap();
+    let out = dir.join("alone.mcap");
+    let st = common::bin()
+        .args(["run", "--force", "--quiet"])
+        .arg(&cfg)
+        .arg("--output")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let info = landing_fsi::archive::ArchiveReader::open(&out)
+        .unwrap()
+        .info()
+        .unwrap();
+    let topics: Vec<&str> = info.topics.iter().map(|t| t.topic.as_str()).collect();
+    assert!(topics.contains(&"/floating_beam") && topics.contains(&"/free_surface"));
+    for t in ["/landing_beam", "/gear", "/events"] {
+        assert!(!topics.contains(&t), "{t} in {topics:?}");
+    }
+    assert_eq!(
+        landing_fsi::archive::verify(&out).verdict,
+        landing_fsi::archive::Verdict::Whole
+    );
+
+    // The configuration's schema takes the document too.
+    let schema: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/schemas/config.schema.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let validator = jsonschema::draft202012::new(&schema).unwrap();
+    assert!(validator.is_valid(&serde_json::to_value(&alone).unwrap()));
+
+    // Refused: no aircraft and no waves; gear without the aircraft.
+    let mut doc = serde_json::to_value(&alone).unwrap();
+    doc.as_object_mut().unwrap().remove("waves");
+    let e = Config::from_json(&doc.to_string()).unwrap_err().to_string();
+    assert!(e.contains("landing_beam") && e.contains("waves"), "{e}");
+    let mut doc = serde_json::to_value(&alone).unwrap();
+    doc["gear"] = serde_json::json!({ "stiffness": 1.0, "damping": 0.0, "free_length": 0.1 });
+    let e = Config::from_json(&doc.to_string()).unwrap_err().to_string();
+    assert!(e.contains("gear") && e.contains("no landing_beam"), "{e}");
+}

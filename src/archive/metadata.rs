@@ -153,11 +153,18 @@ impl Default for ArchiveOptions {
 impl ArchiveOptions {
     /// The options as they apply to `model`: /events only where contacts
     /// can change (unilateral gear), so an attached run's archive has the
-    /// topics of format version 1.
+    /// topics of format version 1; no /landing_beam, /gear or /events
+    /// without an aircraft.
     pub(super) fn for_model(&self, model: &Model) -> ArchiveOptions {
         let mut o = self.clone();
         if model.config.gear_contact == crate::config::GearContact::Attached {
             o.topics.remove(&Topic::Events);
+        }
+        // A platform in waves alone: no aircraft, so none of its topics.
+        if !model.config.has_aircraft() {
+            for t in [Topic::LandingBeam, Topic::Gear, Topic::Events] {
+                o.topics.remove(&t);
+            }
         }
         o
     }

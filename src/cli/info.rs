@@ -65,11 +65,16 @@ pub(crate) fn info(archive: &Path, json: bool) -> Result<ExitCode, Failure> {
             if !peaks.is_empty() {
                 println!("peaks     (largest magnitude, paper scales)");
             }
+            let aircraft = !info.config["landing_beam"].is_null();
             for p in peaks {
+                let series = p["series"].as_str().unwrap_or("?");
+                if !aircraft && landing_fsi::observe::history::AIRCRAFT_COLUMNS.contains(&series) {
+                    continue;
+                }
                 let t = p["t"].as_f64().unwrap_or(f64::NAN);
                 println!(
                     "  {:<24} {:>12.5} at t = {} s{}",
-                    p["series"].as_str().unwrap_or("?"),
+                    series,
                     p["value"].as_f64().unwrap_or(f64::NAN),
                     time_of(t, dt),
                     initial(t)
@@ -120,6 +125,11 @@ pub(crate) fn print_head(m: &std::collections::BTreeMap<String, String>, c: &ser
         "floating  L = {} m, E_fI_f = {} N m², m_f = {} kg/m, draft d = {} m, {} modes",
         fb["length"], fb["bending_stiffness"], fb["mass_per_length"], fb["draft"], fb["modes"]
     );
+    if lb.is_null() {
+        println!("aircraft  none: the platform in waves alone");
+        println!("run       to t = {} s", c["time"]["end"]);
+        return;
+    }
     // The gear: the paper's one unit (K, C) or every unit by name.
     let gear = match g.as_array() {
         Some(units) => {
@@ -280,7 +290,7 @@ pub(crate) fn info_truncated(archive: &Path, json: bool) -> Result<ExitCode, Fai
 /// version 2 on; nothing for older archives), one line per quantity.
 /// Each gear unit's peak force and first touchdown (format 2).
 pub(crate) fn print_gear_units(summary: &serde_json::Value, dt: f64) {
-    let Some(units) = summary["gear_units"].as_array() else {
+    let Some(units) = summary["gear_units"].as_array().filter(|u| !u.is_empty()) else {
         return;
     };
     println!("gear      (over every step)");

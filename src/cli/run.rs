@@ -154,7 +154,12 @@ pub(crate) fn simulate(
     let dt = config.time.step;
     if !args.quiet {
         println!("{}", end.describe(dt));
+        let aircraft = config.has_aircraft();
         for (name, value, t) in &peaks.peaks {
+            if !aircraft && landing_fsi::observe::history::AIRCRAFT_COLUMNS.contains(&name.as_ref())
+            {
+                continue;
+            }
             // A peak at t = 0 is the start (a touchdown's impact, a parked
             // deck), not the response: said so, as `info` does.
             println!(

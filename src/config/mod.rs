@@ -37,12 +37,23 @@ pub struct Config {
     pub description: Option<String>,
     /// Gravitational acceleration g (m/s²).
     pub gravity: f64,
-    /// The aircraft, idealised as an elastic beam.
+    /// The aircraft, idealised as an elastic beam. A platform in waves
+    /// alone leaves it out, with `gear` and `touchdown`
+    /// ([`Config::has_aircraft`]).
+    #[serde(
+        default = "LandingBeam::absent",
+        skip_serializing_if = "LandingBeam::is_absent"
+    )]
     pub landing_beam: LandingBeam,
     /// The floating platform.
     pub floating_beam: FloatingBeam,
     /// The landing gear: one spring–damper at the landing beam's centre (the
-    /// paper), or several named units along it.
+    /// paper), or several named units along it; left out (no units) with
+    /// the aircraft.
+    #[serde(
+        default = "GearSpec::absent",
+        skip_serializing_if = "GearSpec::is_absent"
+    )]
     pub gear: GearSpec,
     /// Whether a gear unit may pull the deck (`attached`, the paper) or acts
     /// only in compression (`unilateral`); default `attached`.
@@ -153,7 +164,35 @@ pub enum GearSpec {
     Units(Vec<GearUnit>),
 }
 
+impl LandingBeam {
+    /// No aircraft: what a document without `landing_beam` holds (no
+    /// modes, which a given one cannot have).
+    pub fn absent() -> LandingBeam {
+        LandingBeam {
+            length: 0.0,
+            bending_stiffness: 0.0,
+            mass_per_length: 0.0,
+            modes: 0,
+        }
+    }
+
+    /// Whether this stands for no aircraft.
+    pub fn is_absent(&self) -> bool {
+        *self == LandingBeam::absent()
+    }
+}
+
 impl GearSpec {
+    /// No gear: a document without `gear`.
+    pub fn absent() -> GearSpec {
+        GearSpec::Units(Vec::new())
+    }
+
+    /// Whether there is no unit at all.
+    pub fn is_absent(&self) -> bool {
+        matches!(self, GearSpec::Units(u) if u.is_empty())
+    }
+
     /// Name of the unit of the object form.
     pub const SINGLE_NAME: &'static str = "gear";
 
@@ -663,6 +702,13 @@ impl Config {
                 self.touchdown = Touchdown::of_start(s, self);
             }
         }
+    }
+
+    /// Whether the configuration has an aircraft: `landing_beam` given.
+    /// Without one, the platform floats in waves alone: no gear units, no
+    /// motion, no aircraft in the outputs.
+    pub fn has_aircraft(&self) -> bool {
+        !self.landing_beam.is_absent()
     }
 
     /// Whether this is a take-off (a `start`), not a landing.

@@ -12,11 +12,6 @@ impl Config {
         let mut p = Problems::default();
         let c = self;
         p.positive("gravity", c.gravity);
-        let lb = &c.landing_beam;
-        p.positive("landing_beam.length", lb.length);
-        p.positive("landing_beam.bending_stiffness", lb.bending_stiffness);
-        p.positive("landing_beam.mass_per_length", lb.mass_per_length);
-        p.modes("landing_beam.modes", lb.modes, 2);
         let fb = &c.floating_beam;
         p.positive("floating_beam.length", fb.length);
         p.positive("floating_beam.thickness", fb.thickness);
@@ -34,127 +29,12 @@ impl Config {
                 ),
             );
         }
-        let units = c.gear.units();
-        if units.is_empty() {
-            p.push("gear", "[]", "must hold at least one gear unit".into());
+        if c.has_aircraft() {
+            aircraft_problems(c, &mut p);
+        } else {
+            platform_alone_problems(c, &mut p);
         }
-        for (i, u) in units.iter().enumerate() {
-            p.non_negative(&c.gear.path(i, "stiffness"), u.stiffness);
-            p.non_negative(&c.gear.path(i, "damping"), u.damping);
-            p.positive(&c.gear.path(i, "free_length"), u.free_length);
-            p.finite(&c.gear.path(i, "position"), u.position);
-            if u.name.trim().is_empty() {
-                p.push(&c.gear.path(i, "name"), "\"\"", "must not be empty".into());
-            }
-            if let Some(j) = units[..i].iter().position(|v| v.name == u.name) {
-                p.push(
-                    &c.gear.path(i, "name"),
-                    &u.name,
-                    format!("must be unique (gear[{j}] has the same name)"),
-                );
-            }
-            let half_l = 0.5 * lb.length;
-            if u.position.is_finite() && lb.length.is_finite() && u.position.abs() > half_l {
-                p.push(
-                    &c.gear.path(i, "position"),
-                    u.position,
-                    format!(
-                        "must lie on the landing beam, within [{}, {}] m of its centre",
-                        -half_l, half_l
-                    ),
-                );
-            }
-        }
-        let t = &c.touchdown;
-        match (t.origin, &c.start) {
-            (TouchdownOrigin::Absent, None) => p.push(
-                "touchdown",
-                "",
-                "is required: where the aircraft touches down (or `start` for a take-off)".into(),
-            ),
-            (TouchdownOrigin::Given, Some(_)) => p.push(
-                "start",
-                "",
-                "stands in place of touchdown: give touchdown (a landing) or start (a take-off), not both".into(),
-            ),
-            _ => {}
-        }
-        for (name, v) in [
-            ("x", t.x),
-            ("z", t.z),
-            ("vx", t.vx),
-            ("vz", t.vz),
-            ("ax", t.ax.unwrap_or(0.0)),
-            ("pitch", t.pitch),
-            ("pitch_rate", t.pitch_rate),
-        ] {
-            p.finite(&format!("touchdown.{name}"), v);
-        }
-        if t.origin == TouchdownOrigin::Given {
-            match (t.ax, &c.motion) {
-                (None, None) => p.push(
-                    "touchdown.ax",
-                    "",
-                    "is required: the roll-out's acceleration (negative brakes), unless `motion` gives the phases".into(),
-                ),
-                (Some(ax), Some(_)) => p.push(
-                    "touchdown.ax",
-                    ax,
-                    "and motion both give the roll-out: keep one (motion's phases, or touchdown.ax until at rest)".into(),
-                ),
-                _ => {}
-            }
-        }
-        motion_problems(c, &mut p);
         wave_problems(c, &mut p);
-        if t.pitch.is_finite() && t.pitch.abs() > 0.35 {
-            p.push(
-                "touchdown.pitch",
-                t.pitch,
-                "must be at most 0.35 rad (20°) in magnitude: the beams' vertical motions are linear in the attitude".into(),
-            );
-        }
-        if t.settled {
-            for (name, v) in [
-                ("vz", t.vz),
-                ("pitch", t.pitch),
-                ("pitch_rate", t.pitch_rate),
-            ] {
-                if v != 0.0 {
-                    p.push(
-                        &format!("touchdown.{name}"),
-                        v,
-                        "must be 0 with touchdown.settled = true (the aircraft starts at rest on its gear)".into(),
-                    );
-                }
-            }
-        }
-        if t.pitch != 0.0 && c.gear_contact == GearContact::Attached {
-            p.push(
-                "touchdown.pitch",
-                t.pitch,
-                "must be 0 with gear_contact = \"attached\" (attached units at different heights would pull the deck from t = 0); use \"unilateral\"".into(),
-            );
-        }
-        if let Some(l) = &c.lift {
-            if !(l.fraction.is_finite() && (0.0..=1.0).contains(&l.fraction)) {
-                p.push(
-                    "lift.fraction",
-                    l.fraction,
-                    "must lie in [0, 1] (the share of the weight the wings carry at touchdown)"
-                        .into(),
-                );
-            }
-            match l.reference_speed {
-                Some(v) => p.positive("lift.reference_speed", v),
-                None if l.law == LiftLaw::SpeedSquared && t.vx == 0.0 => p.push(
-                    "lift.reference_speed",
-                    "",
-                    "is needed when the aircraft starts at rest (the lift scales with (V_X/V_ref)²; V_ref defaults to touchdown.vx): a take-off's lift-off speed V_LOF".into(),
-                ),
-                None => {}
-            }
-        }
         let w = &c.water;
         p.positive("water.density", w.density);
         if w.interface_elements < 4 || w.interface_elements < fb.modes {
@@ -335,27 +215,29 @@ impl Config {
                     ),
                 );
             }
-            let gap = t.z - 0.5 * fb.thickness;
-            if gap <= 0.0 {
-                p.push(
-                    "touchdown.z",
-                    t.z,
-                    format!(
-                        "must be above the deck, floating_beam.thickness/2 = {} (the gear spans z − h/2)",
-                        0.5 * fb.thickness
-                    ),
-                );
-            } else {
-                for (i, u) in units.iter().enumerate() {
-                    let height = gap + t.pitch * u.position;
-                    if height <= 0.0 {
-                        p.push(
-                            &c.gear.path(i, "position"),
-                            u.position,
-                            format!(
-                                "starts below the deck: touchdown.z − h/2 + touchdown.pitch × position = {height} m must be > 0"
-                            ),
-                        );
+            if c.has_aircraft() {
+                let gap = c.touchdown.z - 0.5 * fb.thickness;
+                if gap <= 0.0 {
+                    p.push(
+                        "touchdown.z",
+                        c.touchdown.z,
+                        format!(
+                            "must be above the deck, floating_beam.thickness/2 = {} (the gear spans z − h/2)",
+                            0.5 * fb.thickness
+                        ),
+                    );
+                } else {
+                    for (i, u) in c.gear.units().iter().enumerate() {
+                        let height = gap + c.touchdown.pitch * u.position;
+                        if height <= 0.0 {
+                            p.push(
+                                &c.gear.path(i, "position"),
+                                u.position,
+                                format!(
+                                    "starts below the deck: touchdown.z − h/2 + touchdown.pitch × position = {height} m must be > 0"
+                                ),
+                            );
+                        }
                     }
                 }
             }
@@ -374,13 +256,178 @@ impl Config {
                     }
                 }
             }
-            if let Some(n) = c.output.landing_points {
-                if n < 2 {
-                    p.push("output.landing_points", n, "must be at least 2".into());
+            match (c.output.landing_points, c.has_aircraft()) {
+                (Some(n), true) if n < 2 => {
+                    p.push("output.landing_points", n, "must be at least 2".into())
                 }
+                (Some(n), false) if n != 0 => p.push(
+                    "output.landing_points",
+                    n,
+                    "must be 0 or left out: there is no aircraft (no landing_beam) to sample"
+                        .into(),
+                ),
+                _ => {}
             }
         }
         p.0
+    }
+}
+
+/// The aircraft's rules: the landing beam, the gear units, the touchdown
+/// or start, the motion and the lift.
+fn aircraft_problems(c: &Config, p: &mut Problems) {
+    let lb = &c.landing_beam;
+    p.positive("landing_beam.length", lb.length);
+    p.positive("landing_beam.bending_stiffness", lb.bending_stiffness);
+    p.positive("landing_beam.mass_per_length", lb.mass_per_length);
+    p.modes("landing_beam.modes", lb.modes, 2);
+    let units = c.gear.units();
+    if units.is_empty() {
+        p.push("gear", "[]", "must hold at least one gear unit".into());
+    }
+    for (i, u) in units.iter().enumerate() {
+        p.non_negative(&c.gear.path(i, "stiffness"), u.stiffness);
+        p.non_negative(&c.gear.path(i, "damping"), u.damping);
+        p.positive(&c.gear.path(i, "free_length"), u.free_length);
+        p.finite(&c.gear.path(i, "position"), u.position);
+        if u.name.trim().is_empty() {
+            p.push(&c.gear.path(i, "name"), "\"\"", "must not be empty".into());
+        }
+        if let Some(j) = units[..i].iter().position(|v| v.name == u.name) {
+            p.push(
+                &c.gear.path(i, "name"),
+                &u.name,
+                format!("must be unique (gear[{j}] has the same name)"),
+            );
+        }
+        let half_l = 0.5 * lb.length;
+        if u.position.is_finite() && lb.length.is_finite() && u.position.abs() > half_l {
+            p.push(
+                &c.gear.path(i, "position"),
+                u.position,
+                format!(
+                    "must lie on the landing beam, within [{}, {}] m of its centre",
+                    -half_l, half_l
+                ),
+            );
+        }
+    }
+    let t = &c.touchdown;
+    match (t.origin, &c.start) {
+        (TouchdownOrigin::Absent, None) => p.push(
+            "touchdown",
+            "",
+            "is required: where the aircraft touches down (or `start` for a take-off)".into(),
+        ),
+        (TouchdownOrigin::Given, Some(_)) => p.push(
+            "start",
+            "",
+            "stands in place of touchdown: give touchdown (a landing) or start (a take-off), not both".into(),
+        ),
+        _ => {}
+    }
+    for (name, v) in [
+        ("x", t.x),
+        ("z", t.z),
+        ("vx", t.vx),
+        ("vz", t.vz),
+        ("ax", t.ax.unwrap_or(0.0)),
+        ("pitch", t.pitch),
+        ("pitch_rate", t.pitch_rate),
+    ] {
+        p.finite(&format!("touchdown.{name}"), v);
+    }
+    if t.origin == TouchdownOrigin::Given {
+        match (t.ax, &c.motion) {
+            (None, None) => p.push(
+                "touchdown.ax",
+                "",
+                "is required: the roll-out's acceleration (negative brakes), unless `motion` gives the phases".into(),
+            ),
+            (Some(ax), Some(_)) => p.push(
+                "touchdown.ax",
+                ax,
+                "and motion both give the roll-out: keep one (motion's phases, or touchdown.ax until at rest)".into(),
+            ),
+            _ => {}
+        }
+    }
+    motion_problems(c, p);
+    if t.pitch.is_finite() && t.pitch.abs() > 0.35 {
+        p.push(
+            "touchdown.pitch",
+            t.pitch,
+            "must be at most 0.35 rad (20°) in magnitude: the beams' vertical motions are linear in the attitude".into(),
+        );
+    }
+    if t.settled {
+        for (name, v) in [
+            ("vz", t.vz),
+            ("pitch", t.pitch),
+            ("pitch_rate", t.pitch_rate),
+        ] {
+            if v != 0.0 {
+                p.push(
+                    &format!("touchdown.{name}"),
+                    v,
+                    "must be 0 with touchdown.settled = true (the aircraft starts at rest on its gear)".into(),
+                );
+            }
+        }
+    }
+    if t.pitch != 0.0 && c.gear_contact == GearContact::Attached {
+        p.push(
+            "touchdown.pitch",
+            t.pitch,
+            "must be 0 with gear_contact = \"attached\" (attached units at different heights would pull the deck from t = 0); use \"unilateral\"".into(),
+        );
+    }
+    if let Some(l) = &c.lift {
+        if !(l.fraction.is_finite() && (0.0..=1.0).contains(&l.fraction)) {
+            p.push(
+                "lift.fraction",
+                l.fraction,
+                "must lie in [0, 1] (the share of the weight the wings carry at touchdown)".into(),
+            );
+        }
+        match l.reference_speed {
+            Some(v) => p.positive("lift.reference_speed", v),
+            None if l.law == LiftLaw::SpeedSquared && t.vx == 0.0 => p.push(
+                "lift.reference_speed",
+                "",
+                "is needed when the aircraft starts at rest (the lift scales with (V_X/V_ref)²; V_ref defaults to touchdown.vx): a take-off's lift-off speed V_LOF".into(),
+            ),
+            None => {}
+        }
+    }
+}
+
+/// A platform in waves alone: no aircraft, so nothing of one either.
+fn platform_alone_problems(c: &Config, p: &mut Problems) {
+    if c.waves.is_none() {
+        p.push(
+            "landing_beam",
+            "",
+            "is required: the aircraft (only a platform in incident waves may leave landing_beam, gear and touchdown out)".into(),
+        );
+        return;
+    }
+    let given = [
+        ("gear", !c.gear.is_absent()),
+        ("touchdown", c.touchdown.origin == TouchdownOrigin::Given),
+        ("start", c.start.is_some()),
+        ("motion", c.motion.is_some()),
+        ("rotation", c.rotation.is_some()),
+        ("lift", c.lift.is_some()),
+    ];
+    for (name, there) in given {
+        if there {
+            p.push(
+                name,
+                "",
+                "belongs to an aircraft, and there is no landing_beam: give the aircraft's landing_beam too, or leave it out for the platform in waves alone".into(),
+            );
+        }
     }
 }
 

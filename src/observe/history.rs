@@ -25,6 +25,11 @@ pub const HISTORY_COLUMNS: [&str; HISTORY_LEN] = [
     "landing_a_mid_over_g",
 ];
 
+/// The headline columns of the aircraft: 0 throughout (and left out of
+/// what `run` and `info` print) for a platform in waves alone.
+pub const AIRCRAFT_COLUMNS: [&str; 3] =
+    ["fi_over_f0", "landing_z_mid_over_d", "landing_a_mid_over_g"];
+
 /// The headline values of one step in the paper's scales, in
 /// [`HISTORY_COLUMNS`] order.
 pub fn headline(frame: &Frame<'_>) -> [f64; HISTORY_LEN] {

@@ -182,7 +182,12 @@ impl LineObservation {
         }
         o.fi_spring = spring;
         o.fi_damper = damper;
-        o.compression = compression;
+        // No units (no aircraft): nothing compressed.
+        o.compression = if st.gear.units.is_empty() {
+            0.0
+        } else {
+            compression
+        };
         o.landing_z = m
             .landing_at_centre
             .iter()

@@ -17,10 +17,16 @@ pub struct Scales {
 
 impl Scales {
     /// The scales of a configuration: d the floating beam's draft, l the
-    /// landing beam's length.
+    /// landing beam's length (the floating beam's without an aircraft: F₀
+    /// is then the platform's buoyancy per unit width).
     pub fn of(c: &crate::config::Config) -> Scales {
         let (rho, g) = (c.water.density, c.gravity);
-        let (d, l) = (c.floating_beam.draft, c.landing_beam.length);
+        let l = if c.has_aircraft() {
+            c.landing_beam.length
+        } else {
+            c.floating_beam.length
+        };
+        let d = c.floating_beam.draft;
         Scales {
             length: d,
             pressure: rho * g * d,

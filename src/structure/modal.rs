@@ -64,8 +64,11 @@ impl Structure {
             }
         });
         let mut constant_load_landing = DVector::zeros(nl);
-        // F_g^(l) = −m_l g ∫ψᵀ = −(m_l g l/2) e_1.
-        constant_load_landing[0] = -lb.mass_per_length * c.gravity * lb.length / 2.0;
+        // F_g^(l) = −m_l g ∫ψᵀ = −(m_l g l/2) e_1 (no coordinates without
+        // an aircraft).
+        if nl > 0 {
+            constant_load_landing[0] = -lb.mass_per_length * c.gravity * lb.length / 2.0;
+        }
         let mut constant_load_floating = DVector::zeros(nf);
         // F_g^(f) + F̄_d = (ρ d − m_f) g L/2 e_1: zero at floating equilibrium.
         constant_load_floating[0] =
@@ -141,6 +144,9 @@ impl Structure {
     /// of K^(l) + Σ K_u ψ_u ψ_uᵀ.
     pub fn grounded_landing_frequencies(&self) -> Vec<f64> {
         let nl = self.n_landing();
+        if nl == 0 {
+            return Vec::new(); // no aircraft
+        }
         let centred = self.gear.units.iter().all(|u| u.position == 0.0);
         let modes: Vec<usize> = if centred {
             (0..nl).filter(|&i| i % 2 == 0).collect()

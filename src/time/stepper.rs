@@ -149,12 +149,14 @@ impl<'m> Stepper<'m> {
         };
         // Landing beam moves rigidly down at V_Z0: w = q₁ f₁ with f₁ = 1/2;
         // its attitude θ, θ̇ is the pitch mode f₂ = √3 x̄/l: q₂ = θ l/√3.
-        sim.xd[0] = 2.0 * model.config.touchdown.vz;
-        let td = &model.config.touchdown;
-        let to_pitch = model.config.landing_beam.length / 3f64.sqrt();
-        sim.x[1] = td.pitch * to_pitch;
-        sim.xd[1] = td.pitch_rate * to_pitch;
-        if td.settled {
+        if nl > 0 {
+            sim.xd[0] = 2.0 * model.config.touchdown.vz;
+            let td = &model.config.touchdown;
+            let to_pitch = model.config.landing_beam.length / 3f64.sqrt();
+            sim.x[1] = td.pitch * to_pitch;
+            sim.xd[1] = td.pitch_rate * to_pitch;
+        }
+        if model.config.touchdown.settled {
             // At rest in the static equilibrium with the aircraft at X_0: the
             // residual below, hence ẍ(0), is round-off.
             sim.x = model.static_solution(model.motion.position(0.0));

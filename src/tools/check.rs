@@ -17,6 +17,8 @@ use std::fmt;
 /// The facts a run will rest on, derived from a valid configuration.
 #[derive(Debug, Clone, Serialize)]
 pub struct CheckReport {
+    /// Whether there is an aircraft (a platform in waves alone has none).
+    pub aircraft: bool,
     /// Total boundary elements N.
     pub elements: usize,
     /// Free-surface elements per side N_f.
@@ -214,7 +216,7 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
             ),
         });
     }
-    if interface > lb.length / ELEMENTS_PER_AIRCRAFT {
+    if c.has_aircraft() && interface > lb.length / ELEMENTS_PER_AIRCRAFT {
         out.push(Warning {
             kind: "elements_per_aircraft",
             fields: vec!["water.interface_elements", "floating_beam.length", "landing_beam.length"],
@@ -594,6 +596,7 @@ impl CheckReport {
             .collect();
         let (water_operator, water_operator_reason) = crate::plan::operator_plan(c, &mesh);
         CheckReport {
+            aircraft: c.has_aircraft(),
             gear_contact: c.gear_contact,
             gear_units,
             lift_fraction: c.lift.as_ref().map(|l| l.fraction),
@@ -725,94 +728,101 @@ impl fmt::Display for CheckReport {
             crate::observe::time_text(self.steps as u64, self.dt),
             self.scheme
         )?;
-        match self.stop_time {
-            Some(t) => writeln!(
-                f,
-                "aircraft        stops at t = {t:.6} s at X = {:.6} m",
-                self.final_x
-            )?,
-            None if self.motion.lift_off_speed.is_some() => writeln!(
-                f,
-                "aircraft        in the air from lift-off on; at the end over X = {:.6} m",
-                self.final_x
-            )?,
-            None => writeln!(
-                f,
-                "aircraft        still rolling at the end, at X = {:.6} m",
-                self.final_x
-            )?,
-        }
-        writeln!(
-            f,
-            "contact         X_C within [{:.6}, {:.6}] m{}: on the deck",
-            self.contact_range.0,
-            self.contact_range.1,
-            if self.motion.lift_off_speed.is_some() {
-                " until lift-off"
-            } else {
-                ""
-            }
-        )?;
-        let contact = match self.gear_contact {
-            crate::config::GearContact::Attached => "attached (may pull the deck)",
-            crate::config::GearContact::Unilateral => {
-                "unilateral (push only; lift-off and re-contact)"
-            }
-        };
-        writeln!(
-            f,
-            "gear            {} unit(s), {contact}",
-            self.gear_units.len()
-        )?;
-        for u in &self.gear_units {
+        if !self.aircraft {
             writeln!(
                 f,
-                "  {:<13} x̄ = {} m, on the deck over X within [{:.6}, {:.6}] m, {}{}",
-                u.name,
-                u.position,
-                u.contact_range.0,
-                u.contact_range.1,
-                if self.motion.take_off {
-                    "settled on the deck at t = 0".to_string()
-                } else if u.initial_gap <= 0.0 {
-                    "touching at t = 0".to_string()
+                "aircraft        none: the platform in waves alone (no landing_beam, gear or touchdown)"
+            )?;
+        } else {
+            match self.stop_time {
+                Some(t) => writeln!(
+                    f,
+                    "aircraft        stops at t = {t:.6} s at X = {:.6} m",
+                    self.final_x
+                )?,
+                None if self.motion.lift_off_speed.is_some() => writeln!(
+                    f,
+                    "aircraft        in the air from lift-off on; at the end over X = {:.6} m",
+                    self.final_x
+                )?,
+                None => writeln!(
+                    f,
+                    "aircraft        still rolling at the end, at X = {:.6} m",
+                    self.final_x
+                )?,
+            }
+            writeln!(
+                f,
+                "contact         X_C within [{:.6}, {:.6}] m{}: on the deck",
+                self.contact_range.0,
+                self.contact_range.1,
+                if self.motion.lift_off_speed.is_some() {
+                    " until lift-off"
                 } else {
-                    format!("{:.6} m above the deck at t = 0", u.initial_gap)
-                },
-                u.static_share
-                    .map(|s| format!(", carries {:.1} % of the parked weight", 100.0 * s))
-                    .unwrap_or_default()
-            )?;
-            writeln!(
-                f,
-                "  {:<13} free length {} m{}",
-                "",
-                u.free_length,
-                u.static_stroke
-                    .map(|x| format!(
-                        ", parked static stroke {} m ({:.1} % of it)",
-                        sig(x, 4),
-                        100.0 * x / u.free_length
-                    ))
-                    .unwrap_or_else(|| {
-                        ", parked static stroke not determinate (more than two units)".into()
-                    })
-            )?;
-        }
-        if let (Some(fr), Some(v)) = (self.lift_fraction, self.lift_reference_speed) {
-            writeln!(
-                f,
-                "lift            wings carry {:.1} % of the weight at {} m/s{}, as (V/{v} m/s)²",
-                100.0 * fr,
-                v,
-                if self.motion.take_off {
                     ""
-                } else {
-                    " (the touchdown speed)"
                 }
             )?;
+            let contact = match self.gear_contact {
+                crate::config::GearContact::Attached => "attached (may pull the deck)",
+                crate::config::GearContact::Unilateral => {
+                    "unilateral (push only; lift-off and re-contact)"
+                }
+            };
+            writeln!(
+                f,
+                "gear            {} unit(s), {contact}",
+                self.gear_units.len()
+            )?;
+            for u in &self.gear_units {
+                writeln!(
+                    f,
+                    "  {:<13} x̄ = {} m, on the deck over X within [{:.6}, {:.6}] m, {}{}",
+                    u.name,
+                    u.position,
+                    u.contact_range.0,
+                    u.contact_range.1,
+                    if self.motion.take_off {
+                        "settled on the deck at t = 0".to_string()
+                    } else if u.initial_gap <= 0.0 {
+                        "touching at t = 0".to_string()
+                    } else {
+                        format!("{:.6} m above the deck at t = 0", u.initial_gap)
+                    },
+                    u.static_share
+                        .map(|s| format!(", carries {:.1} % of the parked weight", 100.0 * s))
+                        .unwrap_or_default()
+                )?;
+                writeln!(
+                    f,
+                    "  {:<13} free length {} m{}",
+                    "",
+                    u.free_length,
+                    u.static_stroke
+                        .map(|x| format!(
+                            ", parked static stroke {} m ({:.1} % of it)",
+                            sig(x, 4),
+                            100.0 * x / u.free_length
+                        ))
+                        .unwrap_or_else(|| {
+                            ", parked static stroke not determinate (more than two units)".into()
+                        })
+                )?;
+            }
+            if let (Some(fr), Some(v)) = (self.lift_fraction, self.lift_reference_speed) {
+                writeln!(
+                    f,
+                    "lift            wings carry {:.1} % of the weight at {} m/s{}, as (V/{v} m/s)²",
+                    100.0 * fr,
+                    v,
+                    if self.motion.take_off {
+                        ""
+                    } else {
+                        " (the touchdown speed)"
+                    }
+                )?;
+            }
+            write!(f, "{}", self.motion)?;
         }
-        write!(f, "{}", self.motion)?;
         writeln!(
             f,
             "buoyancy        m_f = {} kg/m, ρd = {} kg/m: {} (mismatch {:.2e})",
@@ -825,11 +835,19 @@ impl fmt::Display for CheckReport {
             },
             self.buoyancy_mismatch
         )?;
-        writeln!(
-            f,
-            "frequencies     landing beam on grounded gear {:.4} Hz; floating beam hydrostatic heave {:.4} Hz",
-            self.landing_system_frequency, self.hydrostatic_heave_frequency
-        )?;
+        if self.aircraft {
+            writeln!(
+                f,
+                "frequencies     landing beam on grounded gear {:.4} Hz; floating beam hydrostatic heave {:.4} Hz",
+                self.landing_system_frequency, self.hydrostatic_heave_frequency
+            )?;
+        } else {
+            writeln!(
+                f,
+                "frequencies     floating beam hydrostatic heave {:.4} Hz",
+                self.hydrostatic_heave_frequency
+            )?;
+        }
         write!(
             f,
             "truncation      fastest wave of period ≤ run time moves at {:.3} m/s and reaches the ends after {:.1} s: {}",

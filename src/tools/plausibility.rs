@@ -25,6 +25,9 @@ pub const STROKE_WARNING: f64 = 0.8;
 /// [`GRAVITY_RANGE`], a parked deck deflection beyond the deck's
 /// thickness, a static stroke beyond [`STROKE_WARNING`] of the free length.
 pub(crate) fn plausibility_warnings(c: &Config, out: &mut Vec<Warning>) {
+    if !c.has_aircraft() {
+        return gravity_warning(c, out);
+    }
     let t = &c.touchdown;
     if t.vz <= -SINK_RATE_LIMIT {
         out.push(Warning {
@@ -47,17 +50,7 @@ pub(crate) fn plausibility_warnings(c: &Config, out: &mut Vec<Warning>) {
             ),
         });
     }
-    let (g_lo, g_hi) = GRAVITY_RANGE;
-    if !(g_lo..=g_hi).contains(&c.gravity) {
-        out.push(Warning {
-            kind: "gravity",
-            fields: vec!["gravity"],
-            message: format!(
-                "gravity = {} m/s² is not Earth's ({g_lo}–{g_hi} m/s²); g is in m/s², 9.81",
-                c.gravity
-            ),
-        });
-    }
+    gravity_warning(c, out);
     // The deck under the parked aircraft: the infinite beam's Winkler peak
     // P β/(2ρg), or the whole beam's sinkage P/(ρ g L) if that is more.
     let fb = &c.floating_beam;
@@ -179,5 +172,20 @@ pub(crate) fn depth_warnings(c: &Config, out: &mut Vec<Warning>) {
                 });
             }
         }
+    }
+}
+
+/// g outside [`GRAVITY_RANGE`].
+fn gravity_warning(c: &Config, out: &mut Vec<Warning>) {
+    let (g_lo, g_hi) = GRAVITY_RANGE;
+    if !(g_lo..=g_hi).contains(&c.gravity) {
+        out.push(Warning {
+            kind: "gravity",
+            fields: vec!["gravity"],
+            message: format!(
+                "gravity = {} m/s² is not Earth's ({g_lo}–{g_hi} m/s²); g is in m/s², 9.81",
+                c.gravity
+            ),
+        });
     }
 }
