@@ -114,12 +114,13 @@ impl LineObservation {
         let (mut fd_hd, mut td_hd) = (0.0, 0.0);
         for k in 0..ns {
             let e = &mesh.elements[mesh.interface.start + k];
-            let phi_dot_i = if waves.is_some() {
-                self.phi_dot_incident[k]
-            } else {
-                0.0
+            let phi_dot = water.phi_dot[mesh.interface.start + k];
+            // Calm water keeps its own arithmetic (no + 0.0, which would
+            // turn a −0.0 into +0.0).
+            let ph = match waves {
+                Some(_) => -rho * (phi_dot + self.phi_dot_incident[k]),
+                None => -rho * phi_dot,
             };
-            let ph = -rho * (water.phi_dot[mesh.interface.start + k] + phi_dot_i);
             let ps = -rho * g * o.w_centres[k];
             o.p_hydrodynamic[k] = ph;
             o.p_hydrostatic[k] = ps;
@@ -223,21 +224,19 @@ impl LineObservation {
         let st0 = mesh.structure_range().start;
         let mut source_power = 0.0;
         for (i, el) in mesh.elements.iter().enumerate() {
-            let u_i = if waves.is_some() && el.kind != ElementKind::FreeSurface {
-                let u = self.u_incident[i - st0];
-                source_power += water.phi_dot[i] * u * el.length;
-                u
-            } else {
-                0.0
-            };
-            let dphi_dn = match el.kind {
+            let mut dphi_dn = match el.kind {
                 ElementKind::FreeSurface => {
                     fs += water.phi_dot[i] * water.phi_dot[i] * el.length;
                     -water.phi_ddot[i] / g
                 }
-                ElementKind::Interface => o.w_dot_centres[i - mesh.interface.start] - u_i,
-                ElementKind::Side => -u_i,
+                ElementKind::Interface => o.w_dot_centres[i - mesh.interface.start],
+                ElementKind::Side => 0.0,
             };
+            if waves.is_some() && el.kind != ElementKind::FreeSurface {
+                let u = self.u_incident[i - st0];
+                source_power += water.phi_dot[i] * u * el.length;
+                dphi_dn -= u;
+            }
             wk += water.phi[i] * dphi_dn * el.length;
         }
         if let Some(wv) = waves {
