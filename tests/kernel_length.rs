@@ -141,3 +141,48 @@ fn parked_load_has_no_heave_drift_over_60_s() {
     assert!(default < 0.03, "default R0: {default}");
     assert!(metres > 0.3, "R0 = 1 m: {metres}");
 }
+
+/// Over a bed a spurious free-surface mode can grow with the default
+/// kernel length too, depending on the free surface's length: the 300 m
+/// benchmark platform alone over its 58.5 m of water, 2 m elements, a
+/// 260 m zone: 300 elements a side grow at σ = 0.60 1/s (the waves of
+/// examples/platform-300m-waves.json blew up to |W|/a ~ 1e33 there), 150
+/// do not. `check` warns of the first (`growing_free_surface_mode`, with
+/// σ, e^{σT} and 1/σ) and not of the second.
+#[test]
+fn check_warns_of_a_growing_free_surface_mode_over_a_bed() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/platform-300m-waves.json"
+    ))
+    .unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    doc["water"]["depth"] = serde_json::json!(58.5);
+    let report = |per_side: usize| {
+        let mut d = doc.clone();
+        d["water"]["free_surface_elements_per_side"] = serde_json::json!(per_side);
+        let c = landing_fsi::plan::resolve(landing_fsi::Config::from_json(&d.to_string()).unwrap())
+            .unwrap();
+        landing_fsi::tools::check::CheckReport::new(&c)
+    };
+    let grows = report(300);
+    let sigma = grows.kernel_growth_rate.unwrap();
+    println!("300 a side: σ = {sigma:.4} 1/s");
+    assert!((sigma - 0.60).abs() < 0.01, "σ = {sigma}");
+    let w = grows
+        .warnings
+        .iter()
+        .find(|w| w.kind == "growing_free_surface_mode")
+        .expect("a warning");
+    assert!(
+        w.message.contains("0.6 1/s") || w.message.contains("0.601 1/s"),
+        "{}",
+        w.message
+    );
+    let calm = report(150);
+    println!("150 a side: σ = {:?}", calm.kernel_growth_rate);
+    assert!(calm
+        .warnings
+        .iter()
+        .all(|w| w.kind != "growing_free_surface_mode"));
+}

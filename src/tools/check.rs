@@ -538,6 +538,32 @@ fn zone_report(c: &Config, extent: f64, end_time: f64) -> Option<ZoneReport> {
     })
 }
 
+/// A spurious free-surface mode that grows by more than e over the run
+/// (D11; over a bed it can grow with the default kernel length too): the
+/// results blow up from about 1/σ on, so the run should not be trusted.
+fn growth_warning(rate: Option<f64>, end_time: f64, c: &Config) -> Option<Warning> {
+    let sigma = rate.filter(|&s| s * end_time > 1.0)?;
+    let fix = if c.water.depth.is_some() {
+        "over a bed this depends on the free surface's length: try another water.free_surface_elements_per_side (check reports the rate for each)"
+    } else {
+        "delete water.log_kernel_length for the default, the span, which has no growing mode"
+    };
+    Some(Warning {
+        kind: "growing_free_surface_mode",
+        fields: vec![
+            "water.log_kernel_length",
+            "water.depth",
+            "water.free_surface_elements_per_side",
+        ],
+        message: format!(
+            "a spurious free-surface mode grows at σ = {} 1/s, by e^{{σT}} = {} over the run: anything that excites it (waves, a landing) blows up after a few 1/σ = {} s; {fix}",
+            sig(sigma, 3),
+            sig((sigma * end_time).exp(), 3),
+            sig(1.0 / sigma, 3)
+        ),
+    })
+}
+
 impl CheckReport {
     /// Derive the report from a validated configuration.
     pub fn new(c: &Config) -> CheckReport {
@@ -637,7 +663,11 @@ impl CheckReport {
             absorbing_zone,
             depth: depth_report(c),
             waves: crate::tools::wave_report::wave_report(c),
-            warnings: warnings(c),
+            warnings: {
+                let mut all = warnings(c);
+                all.extend(growth_warning(kernel_growth_rate, end_time, c));
+                all
+            },
         }
     }
 }
