@@ -9,7 +9,7 @@
 //! defaults left out again, so that they follow an edit of the fields they
 //! come from.
 
-use crate::config::rules::Problems;
+use crate::config::problems::Problems;
 use crate::config::{
     Config, ConfigError, ConfigErrors, SchemeName, SeaSpectrum, WaterOperator, Waves, ZoneForm,
     ZoneRamp, DEFAULT_COMPONENTS, DEFAULT_GAMMA, DEFAULT_RAMP_PERIODS, DEFAULT_RHO_INFINITY,
@@ -31,19 +31,8 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
     if !errors.is_empty() {
         return Err(ConfigErrors(errors));
     }
-    let fb = &config.floating_beam;
-    let w = &mut config.water;
-    let free_len = *w
-        .free_surface_element_length
-        .get_or_insert(fb.length / w.interface_elements as f64);
-    let span = fb.length + 2.0 * w.free_surface_elements_per_side as f64 * free_len;
-    w.log_kernel_length.get_or_insert(span);
-    if let Some(z) = &mut w.absorbing_zone {
-        let g = config.gravity;
-        z.strength
-            .get_or_insert_with(|| crate::water::zone::default_strength(z.length, g));
-        z.form.get_or_insert(ZoneForm::Both);
-        z.ramp.get_or_insert(ZoneRamp::Quadratic);
+    if !config.is_plate() {
+        resolve_beam_water(&mut config);
     }
     let tm = &mut config.time;
     match tm.scheme {
@@ -54,6 +43,13 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
         SchemeName::GeneralizedAlpha => {
             tm.rho_infinity.get_or_insert(DEFAULT_RHO_INFINITY);
         }
+    }
+    if config.is_plate() {
+        let (g, depth) = (config.gravity, config.water.depth);
+        if let Some(waves) = &mut config.waves {
+            resolve_waves(waves, g, depth);
+        }
+        return Ok(config);
     }
     // The operator: `fast` wherever it applies; asked for where it
     // cannot, refused with the reason.
@@ -86,6 +82,26 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
     Ok(config)
 }
 
+/// The 2-D water's defaults: the free-surface element length L/N_S, the
+/// log kernel's length (the span), the absorbing zone's strength, form
+/// and ramp.
+fn resolve_beam_water(config: &mut Config) {
+    let fb = &config.floating_beam;
+    let w = &mut config.water;
+    let free_len = *w
+        .free_surface_element_length
+        .get_or_insert(fb.length / w.interface_elements as f64);
+    let span = fb.length + 2.0 * w.free_surface_elements_per_side as f64 * free_len;
+    w.log_kernel_length.get_or_insert(span);
+    if let Some(z) = &mut w.absorbing_zone {
+        let g = config.gravity;
+        z.strength
+            .get_or_insert_with(|| crate::water::zone::default_strength(z.length, g));
+        z.form.get_or_insert(ZoneForm::Both);
+        z.ramp.get_or_insert(ZoneRamp::Quadratic);
+    }
+}
+
 /// A resolved configuration as `landing-fsi config` writes it: every
 /// value, except those equal to a default that follows from other
 /// fields or from the time scheme, which are left out so that they
@@ -100,6 +116,9 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
 /// scheme. Reading it back resolves to `self`.
 pub fn written(config: &Config) -> Config {
     let mut c = config.clone();
+    if c.is_plate() {
+        return c;
+    }
     let fb = &c.floating_beam;
     let half = 0.5 * fb.length;
     if c.output.floating_points.as_deref() == Some(&[-half, -0.5 * half, 0.0, 0.5 * half, half][..])

@@ -96,9 +96,15 @@ fn waves_for(path: &str) -> Value {
     }
 }
 
+/// The shipped plate (`floating_plate` in place of `floating_beam`).
+const PLATE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/megafloat-plate.json");
+
 /// The full document that holds `path`.
 fn full_for(path: &str, landing: &Value, take_off: &Value) -> Value {
     let top = path.split('.').next().unwrap();
+    if top == "floating_plate" {
+        return resolved(&parse(&std::fs::read_to_string(PLATE).unwrap()).unwrap());
+    }
     if top == "waves" {
         let mut doc = landing.clone();
         doc["waves"] = waves_for(path);
@@ -330,6 +336,17 @@ fn schema_properties_are_exactly_the_struct_fields() {
             "water.absorbing_zone.form",
             "water.absorbing_zone.ramp",
             "water.depth",
+            "floating_plate",
+            "floating_plate.length",
+            "floating_plate.breadth",
+            "floating_plate.thickness",
+            "floating_plate.draft",
+            "floating_plate.bending_stiffness",
+            "floating_plate.poisson_ratio",
+            "floating_plate.mass_per_area",
+            "floating_plate.modes",
+            "floating_plate.modes.x",
+            "floating_plate.modes.y",
             "waves",
             "waves.kind",
             "waves.amplitude",
@@ -445,6 +462,12 @@ fn schema_required_and_defaults_agree_with_serde() {
             // oneOf; a rule).
             || p == "landing_beam"
             || p == "gear"
+            // The platform: a beam with its 2-D water's counts, or a plate
+            // (the schema's oneOf; a rule).
+            || p == "floating_beam"
+            || p == "floating_plate"
+            || p == "water.interface_elements"
+            || p == "water.free_surface_elements_per_side"
             // Each kind of waves its own fields (the schema's if/then), a
             // regular wave its period or wavelength (a rule).
             || [
@@ -610,8 +633,9 @@ fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
             .cloned(),
     );
     // The root, the six sections, the gear (object form), the lift, the
-    // absorbing zone, a take-off's start and rotation, and the waves.
-    assert_eq!(objects.len(), 13);
+    // absorbing zone, a take-off's start and rotation, the waves, and the
+    // plate with its modes per direction.
+    assert_eq!(objects.len(), 15);
     for o in &objects {
         let mut doc = full_for(o, &full, &take_off);
         set(&mut doc, &join(o, "bogus"), json!(1));

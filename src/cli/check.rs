@@ -69,6 +69,18 @@ pub(crate) fn check(path: Option<&Path>, json: bool) -> Result<ExitCode, Failure
         return check_sweep(p, json);
     }
     let config = load(path)?;
+    if config.is_plate() {
+        let report = landing_fsi::tools::plate_check::PlateCheckReport::new(&config);
+        if json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&report).expect("report serialises")
+            );
+        } else {
+            println!("{report}");
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let report = CheckReport::new(&config);
     if json {
         println!(

@@ -9,10 +9,13 @@ use std::fmt;
 
 mod motion;
 mod parse;
+mod plate;
+pub(crate) mod problems;
 pub(crate) mod rules;
 mod waves;
 
 pub use motion::{Phase, Rotation, Start, Until};
+pub use plate::{FloatingPlate, FunctionCounts, PlateModeCount, MAX_FUNCTIONS};
 pub use waves::{
     Heading, SeaSpectrum, Waves, DEFAULT_COMPONENTS, DEFAULT_GAMMA, DEFAULT_RAMP_PERIODS,
     DEFAULT_SEED,
@@ -24,6 +27,18 @@ pub const PAPER_7_2: &str = include_str!("../../examples/paper-7.2.json");
 
 /// Relative tolerance on floating equilibrium m_f = ρ d (docs/model.md §5).
 pub const BUOYANCY_TOLERANCE: f64 = 1e-6;
+
+/// What a 2-D water count left out of the document holds: a plate's water
+/// has none, a beam's must give them (the rules say so).
+pub const ABSENT_COUNT: usize = usize::MAX;
+
+fn absent_count() -> usize {
+    ABSENT_COUNT
+}
+
+fn is_absent_count(n: &usize) -> bool {
+    *n == ABSENT_COUNT
+}
 
 /// A complete landing configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -45,8 +60,17 @@ pub struct Config {
         skip_serializing_if = "LandingBeam::is_absent"
     )]
     pub landing_beam: LandingBeam,
-    /// The floating platform.
+    /// The floating platform as a beam on 2-D water (the paper); left out
+    /// for a plate ([`Config::floating_plate`]).
+    #[serde(
+        default = "FloatingBeam::absent",
+        skip_serializing_if = "FloatingBeam::is_absent"
+    )]
     pub floating_beam: FloatingBeam,
+    /// The floating platform as a plate on 3-D water, in place of
+    /// `floating_beam`; absent = the beam.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floating_plate: Option<FloatingPlate>,
     /// The landing gear: one spring–damper at the landing beam's centre (the
     /// paper), or several named units along it; left out (no units) with
     /// the aircraft.
@@ -179,6 +203,26 @@ impl LandingBeam {
     /// Whether this stands for no aircraft.
     pub fn is_absent(&self) -> bool {
         *self == LandingBeam::absent()
+    }
+}
+
+impl FloatingBeam {
+    /// No beam: what a document without `floating_beam` holds (a plate's;
+    /// no modes, which a given one cannot have).
+    pub fn absent() -> FloatingBeam {
+        FloatingBeam {
+            length: 0.0,
+            thickness: 0.0,
+            draft: 0.0,
+            bending_stiffness: 0.0,
+            mass_per_length: 0.0,
+            modes: 0,
+        }
+    }
+
+    /// Whether this stands for no beam.
+    pub fn is_absent(&self) -> bool {
+        *self == FloatingBeam::absent()
     }
 }
 
@@ -431,9 +475,13 @@ pub enum InitialState {
 pub struct Water {
     /// Density ρ (kg/m³).
     pub density: f64,
-    /// Elements on the wetted interface N_S.
+    /// Elements on the wetted interface N_S; required with a floating beam
+    /// ([`ABSENT_COUNT`] where left out).
+    #[serde(default = "absent_count", skip_serializing_if = "is_absent_count")]
     pub interface_elements: usize,
-    /// Free-surface elements on each side N_f.
+    /// Free-surface elements on each side N_f; required with a floating
+    /// beam ([`ABSENT_COUNT`] where left out).
+    #[serde(default = "absent_count", skip_serializing_if = "is_absent_count")]
     pub free_surface_elements_per_side: usize,
     /// Wetted-surface geometry (D1); default `closed`.
     #[serde(default = "default_surface")]
@@ -709,6 +757,11 @@ impl Config {
     /// motion, no aircraft in the outputs.
     pub fn has_aircraft(&self) -> bool {
         !self.landing_beam.is_absent()
+    }
+
+    /// Whether the platform is a plate (on 3-D water), not a beam.
+    pub fn is_plate(&self) -> bool {
+        self.floating_plate.is_some()
     }
 
     /// Whether this is a take-off (a `start`), not a landing.

@@ -3,8 +3,8 @@
 //! field, its value and the rule. Rules that need the physics (where the
 //! aircraft rolls) are [`crate::plan`]'s.
 
+use crate::config::problems::Problems;
 use crate::config::*;
-use std::fmt;
 
 impl Config {
     /// Every broken rule (empty when the configuration is sound).
@@ -12,7 +12,64 @@ impl Config {
         let mut p = Problems::default();
         let c = self;
         p.positive("gravity", c.gravity);
+        if let Some(fp) = &c.floating_plate {
+            p.positive("water.density", c.water.density);
+            plate_problems(c, fp, &mut p);
+            if !c.has_aircraft() {
+                let given = [
+                    ("gear", !c.gear.is_absent()),
+                    ("touchdown", c.touchdown.origin == TouchdownOrigin::Given),
+                    ("start", c.start.is_some()),
+                    ("motion", c.motion.is_some()),
+                    ("rotation", c.rotation.is_some()),
+                    ("lift", c.lift.is_some()),
+                ];
+                for (name, there) in given {
+                    if there {
+                        p.push(
+                            name,
+                            "",
+                            "belongs to an aircraft, and there is no landing_beam".into(),
+                        );
+                    }
+                }
+            }
+            wave_problems(c, &mut p);
+            time_problems(c, &mut p);
+            return p.0;
+        }
         let fb = &c.floating_beam;
+        if fb.is_absent() {
+            p.push(
+                "floating_beam",
+                "",
+                "is required: the floating platform (or floating_plate, for a plate on 3-D water)"
+                    .into(),
+            );
+            return p.0;
+        }
+        let w = &c.water;
+        let mut counts_missing = false;
+        for (name, given) in [
+            ("interface_elements", w.interface_elements),
+            (
+                "free_surface_elements_per_side",
+                w.free_surface_elements_per_side,
+            ),
+        ] {
+            if given == ABSENT_COUNT {
+                counts_missing = true;
+                p.push(
+                    &format!("water.{name}"),
+                    "",
+                    "is required with a floating_beam (its 2-D water's elements)".into(),
+                );
+            }
+        }
+        // The rules below read the counts.
+        if counts_missing {
+            return p.0;
+        }
         p.positive("floating_beam.length", fb.length);
         p.positive("floating_beam.thickness", fb.thickness);
         p.positive("floating_beam.draft", fb.draft);
@@ -109,89 +166,7 @@ impl Config {
                 }
             }
         }
-        let tm = &c.time;
-        p.positive("time.step", tm.step);
-        p.positive("time.end", tm.end);
-        if tm.step.is_finite() && tm.end.is_finite() && tm.step > 0.0 && tm.end > 0.0 {
-            if tm.end < tm.step {
-                p.push(
-                    "time.end",
-                    tm.end,
-                    format!("must be at least one time.step = {}", tm.step),
-                );
-            } else if tm.end / tm.step > 1e8 {
-                p.push("time.end", tm.end, "must be at most 1e8 steps".to_string());
-            }
-        }
-        if tm.step.is_finite() && tm.step > 0.0 {
-            // The archive stamps step k at k·Δt in integer nanoseconds.
-            let ns = tm.step * 1e9;
-            if (ns - ns.round()).abs() > 1e-3 || ns.round() < 1.0 {
-                p.push(
-                    "time.step",
-                    tm.step,
-                    "must be a whole number of nanoseconds (archive time stamps are k·Δt in ns)"
-                        .into(),
-                );
-            }
-        }
-        match tm.scheme {
-            SchemeName::Newmark => {
-                if let Some(r) = tm.rho_infinity {
-                    p.push(
-                        "time.rho_infinity",
-                        r,
-                        "is a parameter of time.scheme = \"generalized-alpha\"; time.scheme is \"newmark\" (whose parameters are newmark_alpha, newmark_delta)".into(),
-                    );
-                }
-                let al = tm.newmark_alpha.unwrap_or(0.25);
-                let de = tm.newmark_delta.unwrap_or(0.5);
-                p.finite("time.newmark_alpha", al);
-                p.finite("time.newmark_delta", de);
-                if al.is_finite() && de.is_finite() {
-                    if de < 0.5 {
-                        p.push(
-                            "time.newmark_delta",
-                            de,
-                            "must be at least 1/2 (Newmark is unconditionally stable only for δ ≥ 1/2)"
-                                .into(),
-                        );
-                    } else if al < 0.25 * (de + 0.5) * (de + 0.5) * (1.0 - 1e-12) {
-                        p.push(
-                            "time.newmark_alpha",
-                            al,
-                            format!(
-                                "must be at least (δ + 1/2)²/4 = {} for δ = {de} (unconditional stability)",
-                                0.25 * (de + 0.5) * (de + 0.5)
-                            ),
-                        );
-                    }
-                }
-            }
-            SchemeName::GeneralizedAlpha => {
-                for (name, v) in [
-                    ("newmark_alpha", tm.newmark_alpha),
-                    ("newmark_delta", tm.newmark_delta),
-                ] {
-                    if let Some(v) = v {
-                        p.push(
-                            &format!("time.{name}"),
-                            v,
-                            "is a parameter of time.scheme = \"newmark\"; time.scheme is \"generalized-alpha\" (whose parameter rho_infinity sets α_m, α_f, β and γ)".into(),
-                        );
-                    }
-                }
-                if let Some(r) = tm.rho_infinity {
-                    if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
-                        p.push(
-                            "time.rho_infinity",
-                            r,
-                            "must lie in [0, 1] (the spectral radius at ωΔt → ∞: 1 damps nothing, 0 annihilates the unresolved modes in one step)".into(),
-                        );
-                    }
-                }
-            }
-        }
+        time_problems(c, &mut p);
         // Physical consistency: only once the pieces are individually sound.
         if p.0.is_empty() {
             let md = w.density * fb.draft;
@@ -402,6 +377,92 @@ fn aircraft_problems(c: &Config, p: &mut Problems) {
     }
 }
 
+/// The time stepping's rules.
+fn time_problems(c: &Config, p: &mut Problems) {
+    let tm = &c.time;
+    p.positive("time.step", tm.step);
+    p.positive("time.end", tm.end);
+    if tm.step.is_finite() && tm.end.is_finite() && tm.step > 0.0 && tm.end > 0.0 {
+        if tm.end < tm.step {
+            p.push(
+                "time.end",
+                tm.end,
+                format!("must be at least one time.step = {}", tm.step),
+            );
+        } else if tm.end / tm.step > 1e8 {
+            p.push("time.end", tm.end, "must be at most 1e8 steps".to_string());
+        }
+    }
+    if tm.step.is_finite() && tm.step > 0.0 {
+        // The archive stamps step k at k·Δt in integer nanoseconds.
+        let ns = tm.step * 1e9;
+        if (ns - ns.round()).abs() > 1e-3 || ns.round() < 1.0 {
+            p.push(
+                "time.step",
+                tm.step,
+                "must be a whole number of nanoseconds (archive time stamps are k·Δt in ns)".into(),
+            );
+        }
+    }
+    match tm.scheme {
+        SchemeName::Newmark => {
+            if let Some(r) = tm.rho_infinity {
+                p.push(
+                        "time.rho_infinity",
+                        r,
+                        "is a parameter of time.scheme = \"generalized-alpha\"; time.scheme is \"newmark\" (whose parameters are newmark_alpha, newmark_delta)".into(),
+                    );
+            }
+            let al = tm.newmark_alpha.unwrap_or(0.25);
+            let de = tm.newmark_delta.unwrap_or(0.5);
+            p.finite("time.newmark_alpha", al);
+            p.finite("time.newmark_delta", de);
+            if al.is_finite() && de.is_finite() {
+                if de < 0.5 {
+                    p.push(
+                        "time.newmark_delta",
+                        de,
+                        "must be at least 1/2 (Newmark is unconditionally stable only for δ ≥ 1/2)"
+                            .into(),
+                    );
+                } else if al < 0.25 * (de + 0.5) * (de + 0.5) * (1.0 - 1e-12) {
+                    p.push(
+                            "time.newmark_alpha",
+                            al,
+                            format!(
+                                "must be at least (δ + 1/2)²/4 = {} for δ = {de} (unconditional stability)",
+                                0.25 * (de + 0.5) * (de + 0.5)
+                            ),
+                        );
+                }
+            }
+        }
+        SchemeName::GeneralizedAlpha => {
+            for (name, v) in [
+                ("newmark_alpha", tm.newmark_alpha),
+                ("newmark_delta", tm.newmark_delta),
+            ] {
+                if let Some(v) = v {
+                    p.push(
+                            &format!("time.{name}"),
+                            v,
+                            "is a parameter of time.scheme = \"newmark\"; time.scheme is \"generalized-alpha\" (whose parameter rho_infinity sets α_m, α_f, β and γ)".into(),
+                        );
+                }
+            }
+            if let Some(r) = tm.rho_infinity {
+                if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
+                    p.push(
+                            "time.rho_infinity",
+                            r,
+                            "must lie in [0, 1] (the spectral radius at ωΔt → ∞: 1 damps nothing, 0 annihilates the unresolved modes in one step)".into(),
+                        );
+                }
+            }
+        }
+    }
+}
+
 /// A platform in waves alone: no aircraft, so nothing of one either.
 fn platform_alone_problems(c: &Config, p: &mut Problems) {
     if c.waves.is_none() {
@@ -544,40 +605,101 @@ fn wave_problems(c: &Config, p: &mut Problems) {
     }
 }
 
-#[derive(Default)]
-pub(crate) struct Problems(pub(crate) Vec<ConfigError>);
-
-impl Problems {
-    pub(crate) fn push(&mut self, path: &str, value: impl fmt::Display, rule: String) {
-        self.0.push(ConfigError {
-            path: path.to_string(),
-            value: value.to_string(),
-            rule,
-        });
+/// The rules of a plate configuration. The 2-D water's element counts
+/// belong to a floating beam; an aircraft on a plate needs the 3-D water
+/// and gear units placed across the deck, both still to come.
+pub(crate) fn plate_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
+    if !c.floating_beam.is_absent() {
+        p.push(
+            "floating_plate",
+            "",
+            "cannot stand beside floating_beam: the platform is one or the other (a beam on 2-D water, a plate on 3-D water)".into(),
+        );
     }
-    fn finite(&mut self, path: &str, v: f64) {
-        if !v.is_finite() {
-            self.push(path, v, "must be a finite number".into());
+    p.positive("floating_plate.length", fp.length);
+    p.positive("floating_plate.breadth", fp.breadth);
+    p.positive("floating_plate.thickness", fp.thickness);
+    p.positive("floating_plate.draft", fp.draft);
+    p.positive("floating_plate.bending_stiffness", fp.bending_stiffness);
+    p.positive("floating_plate.mass_per_area", fp.mass_per_area);
+    if !(fp.poisson_ratio.is_finite() && (0.0..0.5).contains(&fp.poisson_ratio)) {
+        p.push(
+            "floating_plate.poisson_ratio",
+            fp.poisson_ratio,
+            "must lie in [0, 0.5) (an isotropic plate's; 0.3 for steel, 0.2 for concrete)".into(),
+        );
+    }
+    if fp.draft.is_finite() && fp.thickness.is_finite() && fp.draft > fp.thickness {
+        p.push(
+            "floating_plate.draft",
+            fp.draft,
+            format!(
+                "must not exceed floating_plate.thickness = {} (the plate would sink)",
+                fp.thickness
+            ),
+        );
+    }
+    let (path, counts) = match fp.modes {
+        PlateModeCount::Count(n) => ("floating_plate.modes", vec![("", n)]),
+        PlateModeCount::PerDirection(FunctionCounts { x, y }) => {
+            ("floating_plate.modes", vec![(".x", x), (".y", y)])
+        }
+    };
+    for (suffix, n) in counts {
+        if !(2..=MAX_FUNCTIONS).contains(&n) {
+            p.push(
+                &format!("{path}{suffix}"),
+                n,
+                format!(
+                    "must be between 2 and {MAX_FUNCTIONS} (beam functions along a side, heave and pitch first)"
+                ),
+            );
         }
     }
-    fn positive(&mut self, path: &str, v: f64) {
-        if !(v.is_finite() && v > 0.0) {
-            self.push(path, v, "must be a finite number > 0".into());
+    let w = &c.water;
+    for (name, given) in [
+        ("interface_elements", w.interface_elements),
+        (
+            "free_surface_elements_per_side",
+            w.free_surface_elements_per_side,
+        ),
+    ] {
+        if given != ABSENT_COUNT {
+            p.push(
+                &format!("water.{name}"),
+                given,
+                "belongs to a floating_beam's 2-D water; a floating_plate floats on 3-D water, which is not in this build yet".into(),
+            );
         }
     }
-    fn non_negative(&mut self, path: &str, v: f64) {
-        if !(v.is_finite() && v >= 0.0) {
-            self.push(path, v, "must be a finite number ≥ 0".into());
+    if let Some(h) = w.depth {
+        let d = fp.draft;
+        if h.is_finite() && d.is_finite() && h <= d {
+            p.push(
+                "water.depth",
+                h,
+                format!("must exceed floating_plate.draft = {d} m (the bed lies below the plate's bottom)"),
+            );
         }
     }
-    fn modes(&mut self, path: &str, n: usize, least: usize) {
-        if !(least..=200).contains(&n) {
-            let why = if least == 2 {
-                "heave and pitch: 2 is a rigid aircraft"
-            } else {
-                "heave, pitch and at least one elastic mode"
-            };
-            self.push(path, n, format!("must be between {least} and 200 ({why})"));
+    if c.has_aircraft() {
+        p.push(
+            "landing_beam",
+            "",
+            "an aircraft on a floating_plate needs the 3-D water and gear units placed across the deck, which are not in this build yet: leave landing_beam, gear and touchdown out to check the plate's dry modes".into(),
+        );
+    }
+    if p.0.is_empty() {
+        let md = w.density * fp.draft;
+        if ((fp.mass_per_area - md) / md).abs() > BUOYANCY_TOLERANCE {
+            p.push(
+                "floating_plate.mass_per_area",
+                fp.mass_per_area,
+                format!(
+                    "must equal water.density × floating_plate.draft = {md} (floating equilibrium, relative tolerance {BUOYANCY_TOLERANCE:e}); change floating_plate.mass_per_area to {md}, or floating_plate.draft to mass_per_area / water.density = {}",
+                    fp.mass_per_area / w.density
+                ),
+            );
         }
     }
 }

@@ -1,8 +1,9 @@
 //! The ground floor: numerical building blocks with no physics in them.
 //! Dense factorisations and products ([`linalg`]), Toeplitz matrices and
 //! their inverses by FFT ([`toeplitz`]), spectra of evenly or unevenly
-//! sampled histories ([`spectrum`]).
+//! sampled histories ([`spectrum`]), Gauss–Legendre rules ([`quadrature`]).
 
 pub mod linalg;
+pub mod quadrature;
 pub mod spectrum;
 pub mod toeplitz;

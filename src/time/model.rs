@@ -87,6 +87,15 @@ impl Model {
     /// Validate the configuration and build the model (the expensive setup).
     pub fn new(config: &Config) -> Result<Model, ModelError> {
         let config = crate::plan::resolve(config.clone())?;
+        if config.is_plate() {
+            return Err(ModelError::Config(crate::config::ConfigErrors(vec![
+                crate::config::ConfigError {
+                    path: "floating_plate".into(),
+                    value: String::new(),
+                    rule: "a plate floats on 3-D water, which is not in this build yet (issue 26): `landing-fsi check` lists the plate's dry modes; a floating_beam runs on 2-D water".into(),
+                },
+            ])));
+        }
         let c = &config;
         let structure = Structure::new(c);
         let nm = Scheme::from_config(&c.time);

@@ -7,7 +7,7 @@ pub use crate::tools::plausibility::{
     DepthReport, CRITICAL_SPEED_MARGIN, GRAVITY_RANGE, SINK_RATE_LIMIT, STROKE_WARNING,
 };
 pub use crate::tools::warning::Warning;
-use crate::tools::warning::{fmt_len, sig};
+use crate::tools::warning::{fmt_len, growth_factor, sig};
 use crate::water::dispersion;
 use crate::water::mesh::Mesh;
 use serde::Serialize;
@@ -558,7 +558,7 @@ fn growth_warning(rate: Option<f64>, end_time: f64, c: &Config) -> Option<Warnin
         message: format!(
             "a spurious free-surface mode grows at σ = {} 1/s, by e^{{σT}} = {} over the run: anything that excites it (waves, a landing) blows up after a few 1/σ = {} s; {fix}",
             sig(sigma, 3),
-            sig((sigma * end_time).exp(), 3),
+            growth_factor(sigma * end_time),
             sig(1.0 / sigma, 3)
         ),
     })

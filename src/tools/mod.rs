@@ -1,5 +1,5 @@
 //! What is done with configurations and archives: [`check`] (what a
-//! configuration implies, with [`critical_speeds`]: the motion against the
+//! configuration implies, [`plate_check`] for a plate's, with [`critical_speeds`]: the motion against the
 //! water's critical speeds), [`diff`] (where and by how much two runs
 //! differ), [`sweep`] (parameter sweeps), [`sweep_index`] (what their
 //! index reports of each case) and [`sweep_bands`] (the bands of its
@@ -8,6 +8,7 @@
 pub mod check;
 pub mod critical_speeds;
 pub mod diff;
+pub mod plate_check;
 pub mod plausibility;
 pub mod rao;
 pub mod sweep;

@@ -454,6 +454,9 @@ fn resolve(doc: &Value) -> anyhow::Result<(Config, String)> {
     let config = Config::from_json(&doc.to_string())
         .and_then(crate::plan::resolve)
         .map_err(|e| anyhow!("{e}"))?;
+    if config.is_plate() {
+        bail!("floating_plate: a plate floats on 3-D water, which is not in this build yet (issue 26); sweeps run floating beams");
+    }
     let hash = sha256_hex(&serde_json::to_vec_pretty(&config)?);
     Ok((config, hash))
 }

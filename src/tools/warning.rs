@@ -32,3 +32,16 @@ pub(crate) fn sig(x: f64, digits: usize) -> String {
     let v: f64 = s.parse().unwrap_or(x);
     format!("{v}")
 }
+
+/// e^x as a reader takes it in: three figures, in powers of ten beyond a
+/// million, as e^x itself beyond what a float holds.
+pub(crate) fn growth_factor(x: f64) -> String {
+    let f = x.exp();
+    if f < 1e6 {
+        sig(f, 3)
+    } else if f.is_finite() {
+        format!("{f:.3e}")
+    } else {
+        format!("e^{}", sig(x, 4))
+    }
+}

@@ -4,7 +4,8 @@
 //! its elements, [`bem`] assembles the single and double layers; [`line`]
 //! is the water on a line of boundary elements as the time stepper sees it
 //! (the dense reference operator), [`fast`] its structured operator;
-//! [`zone`] the absorbing zone; [`steady`] the steady moving-load solutions
+//! [`zone`] the absorbing zone; [`plane`] the plate's water on a plane grid
+//! of panels (its single layer, dense and by FFT, so far); [`steady`] the steady moving-load solutions
 //! that runs are checked against. What the stepper asks of any water is the
 //! [`Hydrodynamics`] trait.
 
@@ -19,6 +20,7 @@ pub mod incident;
 pub mod line;
 pub mod line_waves;
 pub mod mesh;
+pub mod plane;
 pub mod stability;
 pub mod steady;
 pub mod zone;

@@ -326,7 +326,12 @@ def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_pa
     case, `long`, runs 400 000 steps. (The test once waited for an archive
     in DIR with 8 short cases: on a loaded machine all 8 ended first, and
     no Ctrl-C was sent.)"""
-    long = {"name": "long", "set": {"time.end": 2000.0, "touchdown.vx": 0.0, "touchdown.ax": 0.0}}
+    # The paper's R0 = 1 m has a free-surface mode that grows at 0.12 1/s
+    # (check warns): it would end `long` at t ≈ 164 s, a few seconds of
+    # compute, and on a busy machine before the signal; the default R0
+    # (the span) has none, so `long` runs all its steps.
+    long = {"name": "long", "set": {"time.end": 2000.0, "touchdown.vx": 0.0, "touchdown.ax": 0.0,
+                                    "water.log_kernel_length": None}}
     cases = [long] + [{"name": f"c{k}", "set": {"gear.damping": 5000.0 + 1000.0 * k}} for k in range(7)]
     sweep = write_sweep(tmp_path / "int.json", base_config(end=1.0, free_surface=600), cases)
     out = tmp_path / "dask"

@@ -1,0 +1,233 @@
+//! The single layer of deep water on a plane grid: `φ = S φ_n`, with
+//! `S_ij = (1/2π) ∫∫_{panel j} dS / |c_i − q|` at panel i's centre c_i.
+//!
+//! The panel integral is exact: over a rectangle [u₁, u₂] × [v₁, v₂] of
+//! offsets from the field point, ∫∫ du dv / √(u² + v²) is the four-corner
+//! sum of `F(u, v) = u asinh(v/|u|) + v asinh(u/|v|)` (∂²F/∂u∂v = 1/r; the
+//! asinh form has no cancellation, and u asinh(v/|u|) → 0 as u → 0). At a
+//! panel's own centre it is 4h asinh 1 = 4h ln(1 + √2).
+
+use crate::numerics::toeplitz::{fft_size, Complex, Fft};
+use crate::water::plane::grid::PlaneGrid;
+use std::f64::consts::PI;
+
+/// `∫∫ du dv / √(u² + v²)` over `[u1, u2] × [v1, v2]` (m), exact.
+pub fn rectangle_inverse_distance(u1: f64, u2: f64, v1: f64, v2: f64) -> f64 {
+    fn f(u: f64, v: f64) -> f64 {
+        let a = if u == 0.0 {
+            0.0
+        } else {
+            u * (v / u.abs()).asinh()
+        };
+        let b = if v == 0.0 {
+            0.0
+        } else {
+            v * (u / v.abs()).asinh()
+        };
+        a + b
+    }
+    f(u2, v2) - f(u1, v2) - f(u2, v1) + f(u1, v1)
+}
+
+/// The kernel by offset: `t[di · ny + dj]` = S between panels `di`, `dj`
+/// apart (in panels, both ≥ 0; S is even in each), m.
+fn offset_table(grid: &PlaneGrid) -> Vec<f64> {
+    let h = grid.panel;
+    let mut t = Vec::with_capacity(grid.len());
+    for di in 0..grid.nx {
+        for dj in 0..grid.ny {
+            let (u, v) = (di as f64 * h, dj as f64 * h);
+            t.push(
+                rectangle_inverse_distance(u - 0.5 * h, u + 0.5 * h, v - 0.5 * h, v + 0.5 * h)
+                    / (2.0 * PI),
+            );
+        }
+    }
+    t
+}
+
+/// The dense single-layer matrix (the reference), row-major, `N × N`.
+#[derive(Debug, Clone)]
+pub struct DenseSingleLayer {
+    n: usize,
+    entries: Vec<f64>,
+}
+
+impl DenseSingleLayer {
+    /// S on `grid`.
+    pub fn new(grid: &PlaneGrid) -> DenseSingleLayer {
+        let t = offset_table(grid);
+        let n = grid.len();
+        let mut entries = vec![0.0; n * n];
+        for i in 0..grid.nx {
+            for j in 0..grid.ny {
+                let row = grid.index(i, j) * n;
+                for k in 0..grid.nx {
+                    for l in 0..grid.ny {
+                        entries[row + grid.index(k, l)] =
+                            t[i.abs_diff(k) * grid.ny + j.abs_diff(l)];
+                    }
+                }
+            }
+        }
+        DenseSingleLayer { n, entries }
+    }
+
+    /// Number of panels.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// S_ij (m).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.entries[i * self.n + j]
+    }
+
+    /// `out = S x`.
+    pub fn apply(&self, x: &[f64], out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            let row = &self.entries[i * self.n..(i + 1) * self.n];
+            *o = row.iter().zip(x).map(|(a, b)| a * b).sum();
+        }
+    }
+}
+
+/// S's product by the FFT: the block-Toeplitz matrix embedded in a
+/// doubly circulant one of `mx × my ≥ (2nx − 1) × (2ny − 1)`, whose
+/// eigenvalues are the 2-D FFT of its first column. O(N log N) a product;
+/// the scratch is the caller's, so a product allocates nothing.
+#[derive(Debug, Clone)]
+pub struct FastSingleLayer {
+    nx: usize,
+    ny: usize,
+    mx: usize,
+    my: usize,
+    fft_x: Fft,
+    fft_y: Fft,
+    /// The circulant's eigenvalues, `mx × my` row-major (x the slow index).
+    spectrum: Vec<Complex>,
+}
+
+/// Work space of [`FastSingleLayer::apply`].
+#[derive(Debug, Clone)]
+pub struct FastScratch {
+    field: Vec<Complex>,
+    line: Vec<Complex>,
+    fft: Vec<Complex>,
+}
+
+impl FastSingleLayer {
+    /// S on `grid`.
+    pub fn new(grid: &PlaneGrid) -> FastSingleLayer {
+        let (nx, ny) = (grid.nx, grid.ny);
+        let (mx, my) = (fft_size(2 * nx - 1), fft_size(2 * ny - 1));
+        let t = offset_table(grid);
+        let mut c = vec![Complex::new(0.0, 0.0); mx * my];
+        for p in 0..mx {
+            // Offsets 0..nx−1 ahead, and −(nx−1)..−1 wrapped to the end.
+            let di = if p < nx {
+                Some(p)
+            } else if p > mx - nx {
+                Some(mx - p)
+            } else {
+                None
+            };
+            for q in 0..my {
+                let dj = if q < ny {
+                    Some(q)
+                } else if q > my - ny {
+                    Some(my - q)
+                } else {
+                    None
+                };
+                if let (Some(di), Some(dj)) = (di, dj) {
+                    c[p * my + q] = Complex::new(t[di * ny + dj], 0.0);
+                }
+            }
+        }
+        let (fft_x, fft_y) = (Fft::new(mx), Fft::new(my));
+        let mut s = FastScratch::sized(mx, my, &fft_x, &fft_y);
+        transform(&mut c, mx, my, &fft_x, &fft_y, &mut s, false);
+        FastSingleLayer {
+            nx,
+            ny,
+            mx,
+            my,
+            fft_x,
+            fft_y,
+            spectrum: c,
+        }
+    }
+
+    /// Work space for [`FastSingleLayer::apply`].
+    pub fn scratch(&self) -> FastScratch {
+        FastScratch::sized(self.mx, self.my, &self.fft_x, &self.fft_y)
+    }
+
+    /// `out = S x` (panel order of the grid).
+    pub fn apply(&self, x: &[f64], out: &mut [f64], s: &mut FastScratch) {
+        let (nx, ny, mx, my) = (self.nx, self.ny, self.mx, self.my);
+        let mut field = std::mem::take(&mut s.field);
+        field.iter_mut().for_each(|z| *z = Complex::new(0.0, 0.0));
+        for i in 0..nx {
+            for j in 0..ny {
+                field[i * my + j] = Complex::new(x[i * ny + j], 0.0);
+            }
+        }
+        transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, false);
+        for (z, e) in field.iter_mut().zip(&self.spectrum) {
+            *z *= e;
+        }
+        transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, true);
+        // Fft::inverse scales by 1/n in each direction.
+        for i in 0..nx {
+            for j in 0..ny {
+                out[i * ny + j] = field[i * my + j].re;
+            }
+        }
+        s.field = field;
+    }
+}
+
+impl FastScratch {
+    fn sized(mx: usize, my: usize, fx: &Fft, fy: &Fft) -> FastScratch {
+        FastScratch {
+            field: vec![Complex::new(0.0, 0.0); mx * my],
+            line: vec![Complex::new(0.0, 0.0); mx],
+            fft: vec![Complex::new(0.0, 0.0); fx.scratch_len().max(fy.scratch_len())],
+        }
+    }
+}
+
+/// The 2-D FFT (forward, or inverse with its 1/(mx my)) of `a`, `mx × my` row-major:
+/// the rows (along y) in place, then each column through a line buffer.
+fn transform(
+    a: &mut [Complex],
+    mx: usize,
+    my: usize,
+    fx: &Fft,
+    fy: &Fft,
+    s: &mut FastScratch,
+    inverse: bool,
+) {
+    for row in a.chunks_exact_mut(my) {
+        if inverse {
+            fy.inverse(row, &mut s.fft);
+        } else {
+            fy.forward(row, &mut s.fft);
+        }
+    }
+    for q in 0..my {
+        for p in 0..mx {
+            s.line[p] = a[p * my + q];
+        }
+        if inverse {
+            fx.inverse(&mut s.line, &mut s.fft);
+        } else {
+            fx.forward(&mut s.line, &mut s.fft);
+        }
+        for p in 0..mx {
+            a[p * my + q] = s.line[p];
+        }
+    }
+}

@@ -1,0 +1,163 @@
+//! The single layer of deep water on a plane grid (src/water/plane/):
+//! exact panel integrals, the dense and fast products, and the
+//! Neumann-to-Dirichlet map against closed forms (docs/validation.md §25).
+
+use landing_fsi::water::plane::grid::PlaneGrid;
+use landing_fsi::water::plane::single_layer::{
+    rectangle_inverse_distance, DenseSingleLayer, FastSingleLayer,
+};
+use std::f64::consts::PI;
+
+#[test]
+fn a_panel_seen_from_its_centre_and_from_afar() {
+    // At its own centre: 4h asinh 1 = 4h ln(1 + √2).
+    let h = 0.7;
+    let own = rectangle_inverse_distance(-0.5 * h, 0.5 * h, -0.5 * h, 0.5 * h);
+    assert!((own - 4.0 * h * (1.0 + 2f64.sqrt()).ln()).abs() < 1e-15);
+    // A corner and an edge: by symmetry a quarter and a half of a panel
+    // twice as large, seen from its centre.
+    let quarter = rectangle_inverse_distance(0.0, h, 0.0, h);
+    let big = rectangle_inverse_distance(-h, h, -h, h);
+    assert!((4.0 * quarter - big).abs() < 1e-14 * big);
+    // From afar: h²/r, the next term of order (h/r)².
+    for r in [5.0, 20.0, 80.0] {
+        let far = rectangle_inverse_distance(r - 0.5 * h, r + 0.5 * h, -0.5 * h, 0.5 * h);
+        let rel = far / (h * h / r) - 1.0;
+        assert!(rel.abs() < (h / r).powi(2), "r = {r}: {rel:e}");
+    }
+}
+
+/// A deterministic spread of values on every panel.
+fn probe(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| ((k as f64 * 0.7548776662).fract() - 0.5) + 0.1 * (k as f64).sin())
+        .collect()
+}
+
+#[test]
+fn dense_and_fast_products_agree() {
+    for (nx, ny) in [(1, 1), (7, 1), (13, 9), (24, 30)] {
+        let grid = PlaneGrid::centred(nx, ny, 0.5);
+        let dense = DenseSingleLayer::new(&grid);
+        let fast = FastSingleLayer::new(&grid);
+        let x = probe(grid.len());
+        let (mut a, mut b) = (vec![0.0; grid.len()], vec![0.0; grid.len()]);
+        dense.apply(&x, &mut a);
+        let mut s = fast.scratch();
+        fast.apply(&x, &mut b, &mut s);
+        let peak = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        println!("{nx} × {ny}: dense − fast {worst:.2e} of a peak {peak:.3e}");
+        assert!(worst <= 1e-13 * peak, "{nx} × {ny}: {worst:e} of {peak:e}");
+        // The same scratch again gives the same bits.
+        let mut c = vec![0.0; grid.len()];
+        fast.apply(&x, &mut c, &mut s);
+        assert_eq!(b, c);
+    }
+}
+
+#[test]
+fn the_single_layer_is_symmetric_and_positive_definite() {
+    let grid = PlaneGrid::centred(9, 6, 1.0);
+    let s = DenseSingleLayer::new(&grid);
+    let n = s.dim();
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| s.get(i, j));
+    assert_eq!(m, m.transpose());
+    // 1/r is a positive kernel: every panel field has positive energy.
+    assert!(m.clone().cholesky().is_some());
+    let smallest = m.symmetric_eigenvalues().min();
+    println!(
+        "smallest eigenvalue {smallest:.4e} m, S_00 = {:.4e} m",
+        s.get(0, 0)
+    );
+    assert!(smallest > 0.0, "{smallest}");
+}
+
+/// The modified Bessel function I₀ by its series (|x| ≤ 20 here).
+fn bessel_i0(x: f64) -> f64 {
+    let (mut term, mut sum) = (1.0, 1.0);
+    for k in 1..200 {
+        term *= (0.5 * x / k as f64).powi(2);
+        sum += term;
+        if term < 1e-17 * sum {
+            break;
+        }
+    }
+    sum
+}
+
+/// The largest error of S φ_n against the exact φ at the panel centres,
+/// relative to φ(0), for φ_n = exp(−ρ²/2σ²) on a grid of `per_sigma`
+/// panels a σ spanning ±8σ: deep water's potential of that normal velocity
+/// is φ(ρ) = σ √(π/2) e^{−ρ²/4σ²} I₀(ρ²/4σ²) (the Hankel transform of
+/// the Gaussian over |κ|).
+fn gaussian_error(per_sigma: usize) -> f64 {
+    let sigma = 1.0;
+    let n = 16 * per_sigma;
+    let grid = PlaneGrid::centred(n, n, sigma / per_sigma as f64);
+    let centres = grid.centres();
+    let vn: Vec<f64> = centres
+        .iter()
+        .map(|(x, y)| (-(x * x + y * y) / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let fast = FastSingleLayer::new(&grid);
+    let mut phi = vec![0.0; grid.len()];
+    fast.apply(&vn, &mut phi, &mut fast.scratch());
+    let exact = |rho2: f64| {
+        let z = rho2 / (4.0 * sigma * sigma);
+        sigma * (0.5 * PI).sqrt() * (-z).exp() * bessel_i0(z)
+    };
+    let scale = exact(0.0);
+    centres
+        .iter()
+        .zip(&phi)
+        .filter(|((x, y), _)| x * x + y * y < 9.0 * sigma * sigma)
+        .map(|((x, y), p)| (p - exact(x * x + y * y)).abs() / scale)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_gaussian_normal_velocity_gives_its_closed_form_potential_to_second_order() {
+    // Within 3σ of the centre; the truncation at 8σ leaves 2e-14 of the
+    // source. Constant panels collocated at their centres: O(h²).
+    let coarse = gaussian_error(4);
+    let fine = gaussian_error(8);
+    let order = (coarse / fine).log2();
+    println!("h = σ/4: {coarse:.3e}, σ/8: {fine:.3e}, order {order:.3}");
+    assert!(fine < 2e-3, "h = σ/8: {fine:e}");
+    assert!(
+        (1.8..2.3).contains(&order),
+        "order {order} ({coarse:e} → {fine:e})"
+    );
+}
+
+#[test]
+fn a_deep_water_wave_mode_has_potential_over_its_wavenumber() {
+    // φ = e^{kZ} cos kX: φ_n = k φ on Z = 0, so S (k cos kX) = cos kX in
+    // the infinite plane. On a grid 40 λ × 10 λ with 16 panels a
+    // wavelength, in its middle third: 0.70 % (the truncation's share, of
+    // order 1/(k × the distance to the edges), and the resolution's,
+    // O((kh)²)); 2 % is the bound.
+    let lambda = 1.0;
+    let k = 2.0 * PI / lambda;
+    let n = 40 * 16;
+    let grid = PlaneGrid::centred(n, n / 4, lambda / 16.0);
+    let centres = grid.centres();
+    let vn: Vec<f64> = centres.iter().map(|(x, _)| k * (k * x).cos()).collect();
+    let fast = FastSingleLayer::new(&grid);
+    let mut phi = vec![0.0; grid.len()];
+    fast.apply(&vn, &mut phi, &mut fast.scratch());
+    let half_x = 0.5 * n as f64 * grid.panel;
+    let half_y = 0.125 * n as f64 * grid.panel;
+    let worst = centres
+        .iter()
+        .zip(&phi)
+        .filter(|((x, y), _)| x.abs() < half_x / 3.0 && y.abs() < half_y / 3.0)
+        .map(|((x, _), p)| (p - (k * x).cos()).abs())
+        .fold(0.0, f64::max);
+    println!("worst |S φ_n − cos kX| in the middle: {worst:.3e}");
+    assert!(worst < 0.02, "{worst}");
+}
