@@ -161,3 +161,89 @@ fn a_deep_water_wave_mode_has_potential_over_its_wavenumber() {
     println!("worst |S φ_n − cos kX| in the middle: {worst:.3e}");
     assert!(worst < 0.02, "{worst}");
 }
+
+/// The footprint of a disk of radius `a` on a grid of `per_radius` panels
+/// a radius, with `margin` radii of free surface around it: the grid, the
+/// wetted panels (centres within a), and the disk's equivalent radius
+/// √(N_P h²/π).
+fn disk(per_radius: usize, margin: f64) -> (PlaneGrid, Vec<bool>, f64) {
+    let a = 1.0;
+    let h = a / per_radius as f64;
+    let n = (2.0 * (1.0 + margin) * per_radius as f64).round() as usize;
+    let grid = PlaneGrid::centred(n, n, h);
+    let wetted: Vec<bool> = grid
+        .centres()
+        .iter()
+        .map(|(x, y)| x * x + y * y < a * a)
+        .collect();
+    let count = wetted.iter().filter(|&&w| w).count();
+    (grid, wetted, (count as f64 * h * h / PI).sqrt())
+}
+
+fn disk_heave_added_mass(per_radius: usize, margin: f64) -> f64 {
+    use landing_fsi::water::plane::impulsive::impulsive_added_mass;
+    let (grid, wetted, a_eq) = disk(per_radius, margin);
+    let fast = FastSingleLayer::new(&grid);
+    let heave = vec![1.0; grid.len()];
+    let m = impulsive_added_mass(&fast, &wetted, &[heave], grid.panel, 1.0).expect("CG converges");
+    m[(0, 0)] / (4.0 / 3.0 * a_eq.powi(3))
+}
+
+#[test]
+fn a_disk_on_the_surface_at_rest_heaves_with_half_the_added_mass_of_one_in_open_water() {
+    // A disk moving broadside in open water has an odd potential in Z, 0
+    // on its plane outside it, and the added mass (8/3) ρ a³ (Lamb, §108):
+    // below a free surface held at φ = 0 (the impulsive start) its half,
+    // (4/3) ρ a³. Measured with the staircase disk's equivalent radius;
+    // the staircase edge, where σ is singular, makes the error first
+    // order in h/a, so Richardson's extrapolation of two grids removes it.
+    let coarse = disk_heave_added_mass(8, 2.0);
+    let fine = disk_heave_added_mass(16, 2.0);
+    let finer = disk_heave_added_mass(32, 2.0);
+    let wider = disk_heave_added_mass(8, 3.0);
+    let extrapolated = 2.0 * finer - fine;
+    let order = ((coarse - 1.0) / (fine - 1.0)).log2();
+    println!(
+        "A / (4/3 ρ a³): {coarse:.5} (a/h = 8), {fine:.5} (16), {finer:.5} (32), extrapolated {extrapolated:.5}; order {order:.3}; margin 3a: {wider:.5}"
+    );
+    assert!((finer - 1.0).abs() < 0.015, "{finer}");
+    assert!(
+        (extrapolated - 1.0).abs() < 0.003,
+        "extrapolated {extrapolated}"
+    );
+    assert!((0.8..1.2).contains(&order), "order {order}");
+    assert!(
+        (wider - coarse).abs() < 2e-3,
+        "the margin matters: {coarse} vs {wider}"
+    );
+}
+
+#[test]
+fn the_footprint_potential_leaves_the_free_surface_at_rest_and_matches_a_dense_solve() {
+    use landing_fsi::water::plane::impulsive::footprint_potential;
+    let (grid, wetted, _) = disk(4, 1.0);
+    let fast = FastSingleLayer::new(&grid);
+    let dense = DenseSingleLayer::new(&grid);
+    let v: Vec<f64> = grid
+        .centres()
+        .iter()
+        .map(|(x, y)| 1.0 + 0.3 * x - 0.2 * y * y)
+        .collect();
+    let phi = footprint_potential(&fast, &wetted, &v).unwrap();
+    // Dense: the Schur complement by LU.
+    let (p, f): (Vec<usize>, Vec<usize>) = (0..grid.len()).partition(|&i| wetted[i]);
+    let block = |r: &[usize], c: &[usize]| {
+        nalgebra::DMatrix::from_fn(r.len(), c.len(), |i, j| dense.get(r[i], c[j]))
+    };
+    let vp = nalgebra::DVector::from_iterator(p.len(), p.iter().map(|&i| v[i]));
+    let sigma = block(&f, &f).lu().solve(&(-(block(&f, &p) * &vp))).unwrap();
+    let want = block(&p, &p) * &vp + block(&p, &f) * sigma;
+    let peak = want.amax();
+    let worst = p
+        .iter()
+        .zip(want.iter())
+        .fold(0.0f64, |m, (&i, w)| m.max((phi[i] - w).abs()));
+    println!("footprint potential: CG − dense {worst:.2e} of {peak:.3e}");
+    assert!(worst < 1e-10 * peak);
+    assert!(f.iter().all(|&i| phi[i] == 0.0));
+}

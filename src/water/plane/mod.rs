@@ -14,10 +14,13 @@
 //! of its circulant embedding ([`single_layer::FastSingleLayer`]); the
 //! dense matrix is the reference.
 //!
-//! What is here: the grid ([`grid`]) and S, dense and fast, checked
-//! against closed forms. The time stepping of the plate on this water, the
+//! What is here: the grid ([`grid`]), S dense and fast, and the water's
+//! instantaneous answer with the free surface at rest ([`impulsive`]: the
+//! footprint's potential and the impulsive added mass), checked against
+//! closed forms. The time stepping of the plate on this water, the
 //! absorbing zone on four sides and the bed's image are the next parts of
 //! issue 26.
 
 pub mod grid;
+pub mod impulsive;
 pub mod single_layer;
