@@ -16,11 +16,12 @@
 //!
 //! What is here: the grid ([`grid`]), S dense and fast, and the water's
 //! instantaneous answer with the free surface at rest ([`impulsive`]: the
-//! footprint's potential and the impulsive added mass), checked against
-//! closed forms. The time stepping of the plate on this water, the
-//! absorbing zone on four sides and the bed's image are the next parts of
-//! issue 26.
+//! footprint's potential and the impulsive added mass), and the water
+//! stepped in time behind the stepper's seam ([`water`]), checked against
+//! closed forms. A model that holds a plate and this water, the absorbing
+//! zone on four sides and the bed's image are the next parts of issue 26.
 
 pub mod grid;
 pub mod impulsive;
 pub mod single_layer;
+pub mod water;

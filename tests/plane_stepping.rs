@@ -1,0 +1,215 @@
+//! The plate's water stepped in time through the stepper's seam
+//! (src/water/plane/water.rs, `Hydrodynamics`): the 3-D Cauchy–Poisson
+//! problem, energy, dense against fast (docs/validation.md §25).
+
+use landing_fsi::time::scheme::Scheme;
+use landing_fsi::water::plane::grid::PlaneGrid;
+use landing_fsi::water::plane::water::{PlaneOperator, PlaneWater};
+use landing_fsi::water::{Hydrodynamics, WaterState};
+use std::f64::consts::PI;
+
+const G: f64 = 9.81;
+
+/// Panel centres, η after each step, and the energy before and after each.
+type Hump = (Vec<(f64, f64)>, Vec<Vec<f64>>, Vec<f64>);
+
+/// Free water on a square grid: an initial hump η₀ = A e^{−ρ²/2σ²} at rest
+/// (Φ = 0, Φ̇ = −g η₀, Φ̈ = 0: the equation at t = 0), stepped `steps`
+/// times; returns the grid's centres and η = −Φ̇/g after each step.
+fn hump(n: usize, panel: f64, dt: f64, steps: usize, sigma: f64) -> Hump {
+    let grid = PlaneGrid::centred(n, n, panel);
+    let centres = grid.centres();
+    let water = PlaneWater::new(
+        grid,
+        vec![false; n * n],
+        &[],
+        1000.0,
+        G,
+        Scheme::newmark(dt, 0.25, 0.5),
+        PlaneOperator::Fast,
+    )
+    .expect("water");
+    let mut s = WaterState::rest(n * n);
+    for (p, (x, y)) in s.phi_dot.iter_mut().zip(&centres) {
+        *p = -G * 0.01 * (-(x * x + y * y) / (2.0 * sigma * sigma)).exp();
+    }
+    let mut work = water.work();
+    let (mut etas, mut energy) = (Vec::new(), vec![energy_of(&s, panel)]);
+    for k in 1..=steps {
+        water.history(&s, &[], k as f64 * dt, &mut work);
+        water.advance(&mut s, &[], &mut work);
+        etas.push(s.phi_dot.iter().map(|p| -p / G).collect());
+        energy.push(energy_of(&s, panel));
+    }
+    (centres, etas, energy)
+}
+
+/// ρ h² [½ Σ Φ̇²/g + ½ Σ Φ σ] with σ = φ_n = −Φ̈/g: the potential energy
+/// ½ρg∫η² and the kinetic ½ρ∫φ φ_n (ρ = 1000 kg/m³; J).
+fn energy_of(s: &WaterState, panel: f64) -> f64 {
+    let area = panel * panel;
+    1000.0
+        * area
+        * s.phi
+            .iter()
+            .zip(&s.phi_dot)
+            .zip(&s.phi_ddot)
+            .map(|((p, pd), pdd)| 0.5 * pd * pd / G - 0.5 * p * pdd / G)
+            .sum::<f64>()
+}
+
+/// J₀(x) = (1/π) ∫₀^π cos(x sin θ) dθ, by 64-point Gauss on four panels.
+fn bessel_j0(x: f64) -> f64 {
+    let (t, w) = landing_fsi::numerics::quadrature::composite_gauss(0.0, PI, 4, 16);
+    t.iter()
+        .zip(&w)
+        .map(|(t, w)| w * (x * t.sin()).cos())
+        .sum::<f64>()
+        / PI
+}
+
+/// The Cauchy–Poisson elevation of the hump in infinitely deep water:
+/// η(ρ, t) = A σ² ∫₀^∞ k e^{−σ²k²/2} cos(√(gk) t) J₀(kρ) dk.
+fn cauchy_poisson(a: f64, sigma: f64, rho: f64, t: f64) -> f64 {
+    let (k, w) = landing_fsi::numerics::quadrature::composite_gauss(0.0, 9.0 / sigma, 120, 16);
+    a * sigma
+        * sigma
+        * k.iter()
+            .zip(&w)
+            .map(|(k, w)| {
+                w * k
+                    * (-0.5 * sigma * sigma * k * k).exp()
+                    * ((G * k).sqrt() * t).cos()
+                    * bessel_j0(k * rho)
+            })
+            .sum::<f64>()
+}
+
+#[test]
+fn a_hump_on_deep_water_spreads_as_cauchy_and_poisson_say() {
+    // σ = 1 m on panels of σ/4 over ±12σ; Δt = 0.02 s (ω Δt ≈ 0.06 at the
+    // hump's wavenumbers); compared within 4σ at t = 1 s and 2 s, before
+    // what leaves the grid's edge could come back.
+    let (sigma, panel, dt) = (1.0, 0.25, 0.02);
+    let (centres, etas, _) = hump(96, panel, dt, 100, sigma);
+    for (step, t) in [(50, 1.0), (100, 2.0)] {
+        let eta = &etas[step - 1];
+        let mut worst: f64 = 0.0;
+        let mut peak: f64 = 0.0;
+        for ((x, y), e) in centres.iter().zip(eta) {
+            let rho = (x * x + y * y).sqrt();
+            if rho < 4.0 * sigma && y.abs() < 0.5 * panel + 1e-9 {
+                let want = cauchy_poisson(0.01, sigma, rho, t);
+                worst = worst.max((e - want).abs());
+                peak = peak.max(want.abs());
+            }
+        }
+        println!(
+            "t = {t} s: worst |η − η_CP| = {worst:.3e} m, of a peak {peak:.3e} m (A = 0.01 m)"
+        );
+        assert!(worst < 0.03 * 0.01, "t = {t}: {worst:e}");
+    }
+}
+
+#[test]
+fn the_average_acceleration_rule_keeps_the_free_waters_energy() {
+    // Newmark's (¼, ½) conserves ½ẋᵀMẋ + ½xᵀKx of a linear system exactly;
+    // here (1/g) Φ̈ + S⁻¹ Φ = 0: the potential and kinetic energy of the
+    // water. What is left is the free-surface solves' tolerance.
+    let (_, _, energy) = hump(32, 0.25, 0.02, 200, 1.0);
+    let e0 = energy[0];
+    let drift = energy
+        .iter()
+        .map(|e| (e / e0 - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!("energy {e0:.6e} J, largest relative drift over 200 steps {drift:.2e}");
+    assert!(drift < 1e-9, "{drift:e}");
+}
+
+/// A small plate on a small grid: a 4 × 3 footprint in a 12 × 10 grid,
+/// three shapes (heave, pitch, a bending), a hump beside it.
+fn small(op: PlaneOperator, scheme: Scheme) -> (PlaneWater, WaterState, usize) {
+    let grid = PlaneGrid::centred(12, 10, 0.5);
+    let centres = grid.centres();
+    let wetted: Vec<bool> = centres
+        .iter()
+        .map(|(x, y)| x.abs() < 1.0 && y.abs() < 0.75)
+        .collect();
+    let shapes: Vec<Vec<f64>> = vec![
+        centres.iter().map(|_| 1.0).collect(),
+        centres.iter().map(|(x, _)| *x).collect(),
+        centres.iter().map(|(x, y)| x * x - 0.4 + 0.3 * y).collect(),
+    ];
+    let water = PlaneWater::new(grid, wetted, &shapes, 1025.0, G, scheme, op).expect("water");
+    let mut s = WaterState::rest(centres.len());
+    for (i, (x, y)) in centres.iter().enumerate() {
+        s.phi_dot[i] = -G * 0.01 * (-((x - 1.5).powi(2) + y * y)).exp();
+    }
+    (water, s, shapes.len())
+}
+
+#[test]
+fn dense_and_fast_plane_operators_agree_under_both_schemes() {
+    for scheme in [
+        Scheme::newmark(0.05, 0.25, 0.5),
+        Scheme::generalized_alpha(0.05, 0.8),
+    ] {
+        let (dense, mut sd, m) = small(PlaneOperator::Dense, scheme);
+        let (fast, mut sf, _) = small(PlaneOperator::Fast, scheme);
+        let (mut wd, mut wf) = (dense.work(), fast.work());
+        let (mut ld, mut lf) = (vec![0.0; m], vec![0.0; m]);
+        let (mut worst, mut peak, mut worst_load, mut peak_load) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut q_old = vec![0.0; m];
+        for k in 1..=40 {
+            let t = k as f64 * 0.05;
+            let q_dot = [0.02 * (3.0 * t).sin(), 0.01 * (2.0 * t).cos(), 0.005 * t];
+            dense.history(&sd, &q_old, t, &mut wd);
+            fast.history(&sf, &q_old, t, &mut wf);
+            dense.history_load(&mut wd, &mut ld);
+            fast.history_load(&mut wf, &mut lf);
+            for (a, b) in ld.iter().zip(&lf) {
+                worst_load = worst_load.max((a - b).abs());
+                peak_load = peak_load.max(a.abs());
+            }
+            dense.advance(&mut sd, &q_dot, &mut wd);
+            fast.advance(&mut sf, &q_dot, &mut wf);
+            q_old = q_dot.to_vec();
+            for (a, b) in sd.phi_dot.iter().zip(&sf.phi_dot) {
+                worst = worst.max((a - b).abs());
+                peak = peak.max(a.abs());
+            }
+        }
+        println!(
+            "{:?}: dense − fast Φ̇ {worst:.2e} of a peak {peak:.3e} m²/s², history load {worst_load:.2e} of {peak_load:.3e} N",
+            scheme.kind
+        );
+        // Issue 26 (f): 1e-9. The fast operator's solves stop at 1e-13 of
+        // their right-hand sides and 40 steps carry what is left.
+        assert!(worst < 1e-9 * peak, "{worst:e}");
+        assert!(worst_load < 1e-9 * peak_load, "{worst_load:e}");
+        let (a, b) = (dense.damping(), fast.damping());
+        assert!((&a - &b).amax() < 1e-9 * a.amax());
+        assert!(
+            (dense.added_mass() - fast.added_mass()).amax() < 1e-12 * dense.added_mass().amax()
+        );
+    }
+}
+
+#[test]
+fn the_waters_damping_and_added_mass_are_symmetric_and_positive() {
+    // Both are Schur complements of symmetric positive definite blocks
+    // (reciprocity), seen through the same modes on both sides.
+    let (water, _, _) = small(PlaneOperator::Fast, Scheme::newmark(0.05, 0.25, 0.5));
+    for (name, m) in [
+        ("damping", water.damping()),
+        ("added mass", water.added_mass()),
+    ] {
+        let asym = (&m - m.transpose()).amax() / m.amax();
+        println!(
+            "{name}: asymmetry {asym:.2e}, eigenvalues {:?}",
+            m.clone().symmetric_eigenvalues().as_slice()
+        );
+        assert!(asym < 1e-10, "{name}: {asym:e}");
+        assert!(m.symmetric_eigenvalues().min() > 0.0, "{name} not positive");
+    }
+}
