@@ -30,6 +30,15 @@ def sweep_dask(*args, timeout=180):
                           timeout=timeout)
 
 
+def sigint_as_in_a_terminal():
+    """In the child before exec: SIGINT at its default, as a terminal's
+    foreground job has it. A suite started in the background of a
+    non-interactive shell inherits SIGINT ignored (POSIX), an ignored
+    signal stays ignored across exec, and Python then installs no
+    KeyboardInterrupt: the sweep would rightly not hear the Ctrl-C."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def base_config(end=0.25, free_surface=100):
     config = json.loads((ROOT / "examples" / "paper-7.2.json").read_text())
     config["water"]["free_surface_elements_per_side"] = free_surface
@@ -339,7 +348,7 @@ def test_ctrl_c_stops_the_sweep_and_the_index_tells_what_was_done(binary, tmp_pa
     proc = subprocess.Popen([str(SWEEP_DASK), sweep, "-o", out, "--workers", "2", "--binary", binary,
                              "--dashboard", "127.0.0.1:0", "--threads", "1"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=sigint_as_in_a_terminal)
     try:
         err = Lines(proc.stderr)
         ended = err.first(lambda line: re.match(r"\[\d+/8\] ", line))
