@@ -9,6 +9,7 @@ pub struct CgWork {
     r: Vec<f64>,
     p: Vec<f64>,
     ap: Vec<f64>,
+    z: Vec<f64>,
 }
 
 impl CgWork {
@@ -18,6 +19,7 @@ impl CgWork {
             r: vec![0.0; n],
             p: vec![0.0; n],
             ap: vec![0.0; n],
+            z: vec![0.0; n],
         }
     }
 }
@@ -39,7 +41,29 @@ pub fn conjugate_gradient(
 /// [`conjugate_gradient`] in caller-held work vectors (of `b`'s size).
 pub fn conjugate_gradient_in(
     work: &mut CgWork,
+    apply: impl FnMut(&[f64], &mut [f64]),
+    b: &[f64],
+    x: &mut [f64],
+    tol: f64,
+    max_iter: usize,
+) -> Result<usize, f64> {
+    preconditioned_cg_in(
+        work,
+        apply,
+        |r, z| z.copy_from_slice(r),
+        b,
+        x,
+        tol,
+        max_iter,
+    )
+}
+
+/// Preconditioned CG: `precondition(r, z)` applies an SPD approximation of
+/// A⁻¹ (z = P⁻¹ r). The stopping test is on the true residual ‖r‖ ≤ tol ‖b‖.
+pub fn preconditioned_cg_in(
+    work: &mut CgWork,
     mut apply: impl FnMut(&[f64], &mut [f64]),
+    mut precondition: impl FnMut(&[f64], &mut [f64]),
     b: &[f64],
     x: &mut [f64],
     tol: f64,
@@ -48,32 +72,35 @@ pub fn conjugate_gradient_in(
     let n = b.len();
     let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
     x.iter_mut().for_each(|v| *v = 0.0);
-    let CgWork { r, p, ap } = work;
+    let CgWork { r, p, ap, z } = work;
     debug_assert_eq!(r.len(), n);
     r.copy_from_slice(b);
-    p.copy_from_slice(b);
+    precondition(r, z);
+    p.copy_from_slice(z);
     let b_norm = dot(b, b).sqrt();
     if b_norm == 0.0 {
         return Ok(0);
     }
-    let mut rr = dot(r, r);
+    let mut rz = dot(r, z);
     for it in 0..max_iter {
-        if rr.sqrt() <= tol * b_norm {
+        if dot(r, r).sqrt() <= tol * b_norm {
             return Ok(it);
         }
         apply(p, ap);
-        let alpha = rr / dot(p, ap);
+        let alpha = rz / dot(p, ap);
         for k in 0..n {
             x[k] += alpha * p[k];
             r[k] -= alpha * ap[k];
         }
-        let rr_new = dot(r, r);
-        let beta = rr_new / rr;
+        precondition(r, z);
+        let rz_new = dot(r, z);
+        let beta = rz_new / rz;
         for k in 0..n {
-            p[k] = r[k] + beta * p[k];
+            p[k] = z[k] + beta * p[k];
         }
-        rr = rr_new;
+        rz = rz_new;
     }
+    let rr = dot(r, r);
     if rr.sqrt() <= tol * b_norm {
         Ok(max_iter)
     } else {

@@ -83,6 +83,25 @@ impl Fft {
         }
     }
 
+    /// In place, every consecutive transform of length n in `x` (whose
+    /// length is a multiple of n): [`Fft::forward`] on each, in one call.
+    pub fn forward_many(&self, x: &mut [Complex], scratch: &mut [Complex]) {
+        debug_assert_eq!(x.len() % self.n, 0);
+        let k = self.forward.get_inplace_scratch_len();
+        self.forward.process_with_scratch(x, &mut scratch[..k]);
+    }
+
+    /// In place, [`Fft::inverse`] on every consecutive length-n piece of `x`.
+    pub fn inverse_many(&self, x: &mut [Complex], scratch: &mut [Complex]) {
+        debug_assert_eq!(x.len() % self.n, 0);
+        let k = self.inverse.get_inplace_scratch_len();
+        self.inverse.process_with_scratch(x, &mut scratch[..k]);
+        let s = 1.0 / self.n as f64;
+        for v in x.iter_mut() {
+            *v *= s;
+        }
+    }
+
     /// The spectrum of a real sequence placed at the start of the buffer.
     pub fn spectrum(&self, a: &[f64]) -> Vec<Complex> {
         let mut x = vec![Complex::default(); self.n];

@@ -112,7 +112,8 @@ pub struct FastSingleLayer {
 #[derive(Debug, Clone)]
 pub struct FastScratch {
     field: Vec<Complex>,
-    line: Vec<Complex>,
+    /// The field transposed, for the transforms along x.
+    transposed: Vec<Complex>,
     fft: Vec<Complex>,
 }
 
@@ -164,6 +165,41 @@ impl FastSingleLayer {
         FastScratch::sized(self.mx, self.my, &self.fft_x, &self.fft_y)
     }
 
+    /// `out ≈ (a I + k S)⁻¹ x` by the circulant that embeds S: its
+    /// eigenvalues λ are S's symbol on the embedding's frequencies, so the
+    /// inverse is the FFT, a division by a + k max(λ, 0), and the inverse
+    /// FFT (the embedding's few negative λ are clipped: the result stays
+    /// symmetric positive definite). A preconditioner for systems in
+    /// `a I + k S` on part of the grid (`a > 0`, `k ≥ 0`).
+    pub fn approximate_inverse(
+        &self,
+        a: f64,
+        k: f64,
+        x: &[f64],
+        out: &mut [f64],
+        s: &mut FastScratch,
+    ) {
+        let (nx, ny, mx, my) = (self.nx, self.ny, self.mx, self.my);
+        let mut field = std::mem::take(&mut s.field);
+        field.iter_mut().for_each(|z| *z = Complex::new(0.0, 0.0));
+        for i in 0..nx {
+            for j in 0..ny {
+                field[i * my + j] = Complex::new(x[i * ny + j], 0.0);
+            }
+        }
+        transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, false);
+        for (z, e) in field.iter_mut().zip(&self.spectrum) {
+            *z /= a + k * e.re.max(0.0);
+        }
+        transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, true);
+        for i in 0..nx {
+            for j in 0..ny {
+                out[i * ny + j] = field[i * my + j].re;
+            }
+        }
+        s.field = field;
+    }
+
     /// `out = S x` (panel order of the grid).
     pub fn apply(&self, x: &[f64], out: &mut [f64], s: &mut FastScratch) {
         let (nx, ny, mx, my) = (self.nx, self.ny, self.mx, self.my);
@@ -193,14 +229,15 @@ impl FastScratch {
     fn sized(mx: usize, my: usize, fx: &Fft, fy: &Fft) -> FastScratch {
         FastScratch {
             field: vec![Complex::new(0.0, 0.0); mx * my],
-            line: vec![Complex::new(0.0, 0.0); mx],
+            transposed: vec![Complex::new(0.0, 0.0); mx * my],
             fft: vec![Complex::new(0.0, 0.0); fx.scratch_len().max(fy.scratch_len())],
         }
     }
 }
 
-/// The 2-D FFT (forward, or inverse with its 1/(mx my)) of `a`, `mx × my` row-major:
-/// the rows (along y) in place, then each column through a line buffer.
+/// The 2-D FFT (forward, or inverse with its 1/(mx my)) of `a`, `mx × my`
+/// row-major: every row (along y) in one call, then the field transposed
+/// so that the transforms along x run on contiguous rows too, and back.
 fn transform(
     a: &mut [Complex],
     mx: usize,
@@ -210,24 +247,29 @@ fn transform(
     s: &mut FastScratch,
     inverse: bool,
 ) {
-    for row in a.chunks_exact_mut(my) {
+    let run = |f: &Fft, x: &mut [Complex], scratch: &mut [Complex]| {
         if inverse {
-            fy.inverse(row, &mut s.fft);
+            f.inverse_many(x, scratch)
         } else {
-            fy.forward(row, &mut s.fft);
+            f.forward_many(x, scratch)
         }
-    }
-    for q in 0..my {
-        for p in 0..mx {
-            s.line[p] = a[p * my + q];
-        }
-        if inverse {
-            fx.inverse(&mut s.line, &mut s.fft);
-        } else {
-            fx.forward(&mut s.line, &mut s.fft);
-        }
-        for p in 0..mx {
-            a[p * my + q] = s.line[p];
+    };
+    run(fy, a, &mut s.fft);
+    transpose(a, &mut s.transposed, mx, my);
+    run(fx, &mut s.transposed, &mut s.fft);
+    transpose(&s.transposed, a, my, mx);
+}
+
+/// `to = fromᵀ` for `from` of `rows × cols` row-major, in 32 × 32 tiles.
+fn transpose(from: &[Complex], to: &mut [Complex], rows: usize, cols: usize) {
+    const TILE: usize = 32;
+    for r0 in (0..rows).step_by(TILE) {
+        for c0 in (0..cols).step_by(TILE) {
+            for r in r0..(r0 + TILE).min(rows) {
+                for c in c0..(c0 + TILE).min(cols) {
+                    to[c * rows + r] = from[r * cols + c];
+                }
+            }
         }
     }
 }

@@ -15,12 +15,13 @@
 //! symmetric positive definite, and then `y_P = (b_P − (w4/g) S_PF y_F)/a1`.
 //! The dense operator factors M (the reference, for small grids); the fast
 //! one solves the free-surface block by conjugate gradients over the FFT
-//! product of S, warm-free (from zero) so that a step depends only on its
-//! inputs. The load on mode m is `−C_d Φ̇_S`, `C_d = ρ h² Φ_Pᵀ` (pressure
+//! product of S, preconditioned by the inverse of the circulant that embeds
+//! the whole grid's a1 I + (w4/g) S, from zero each time so that a step
+//! depends only on its inputs. The load on mode m is `−C_d Φ̇_S`, `C_d = ρ h² Φ_Pᵀ` (pressure
 //! −ρ φ_t on each footprint panel of area h²); hydrostatics are the
 //! structure's.
 
-use crate::numerics::cg::{conjugate_gradient_in, CgWork};
+use crate::numerics::cg::{preconditioned_cg_in, CgWork};
 use crate::time::scheme::Scheme;
 use crate::water::plane::grid::PlaneGrid;
 use crate::water::plane::impulsive::footprint_potential;
@@ -87,6 +88,10 @@ pub struct PlaneWork {
     cg: CgWork,
     full: Vec<f64>,
     out: Vec<f64>,
+    /// The preconditioner's own buffers.
+    pre_in: Vec<f64>,
+    pre_out: Vec<f64>,
+    pre_fft: FastScratch,
 }
 
 impl PlaneWater {
@@ -190,6 +195,9 @@ impl PlaneWater {
             cg: CgWork::new(self.free.len()),
             full: vec![0.0; n],
             out: vec![0.0; n],
+            pre_in: vec![0.0; n],
+            pre_out: vec![0.0; n],
+            pre_fft: self.fast.scratch(),
         }
     }
 
@@ -203,7 +211,8 @@ impl PlaneWater {
         }
         let (fast, free) = (&self.fast, &self.free);
         let (full, out, fft) = (&mut w.full, &mut w.out, &mut w.fft);
-        conjugate_gradient_in(
+        let (pre_in, pre_out, pre_fft) = (&mut w.pre_in, &mut w.pre_out, &mut w.pre_fft);
+        preconditioned_cg_in(
             &mut w.cg,
             |x, ax| {
                 full.iter_mut().for_each(|f| *f = 0.0);
@@ -213,6 +222,19 @@ impl PlaneWater {
                 fast.apply(full, out, fft);
                 for ((a, v), &i) in ax.iter_mut().zip(x).zip(free) {
                     *a = a1 * v + k * out[i];
+                }
+            },
+            // The whole grid's circulant inverse, restricted to the free
+            // surface: symmetric positive definite, near the block's inverse
+            // away from the footprint's edge.
+            |r, z| {
+                pre_in.iter_mut().for_each(|f| *f = 0.0);
+                for (v, &i) in r.iter().zip(free) {
+                    pre_in[i] = *v;
+                }
+                fast.approximate_inverse(a1, k, pre_in, pre_out, pre_fft);
+                for (zi, &i) in z.iter_mut().zip(free) {
+                    *zi = pre_out[i];
                 }
             },
             &w.rhs,
