@@ -672,6 +672,24 @@ pub(crate) fn plate_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
             );
         }
     }
+    for (name, given) in [
+        (
+            "water.free_surface_element_length",
+            w.free_surface_element_length.is_some(),
+        ),
+        ("water.log_kernel_length", w.log_kernel_length.is_some()),
+        ("water.absorbing_zone", w.absorbing_zone.is_some()),
+        ("water.operator", w.operator.is_some()),
+        ("output.floating_points", c.output.floating_points.is_some()),
+    ] {
+        if given {
+            p.push(
+                name,
+                "",
+                "belongs to a floating_beam's 2-D water and outputs; a floating_plate's 3-D water and outputs are not in this build yet".into(),
+            );
+        }
+    }
     if let Some(h) = w.depth {
         let d = fp.draft;
         if h.is_finite() && d.is_finite() && h <= d {

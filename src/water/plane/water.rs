@@ -118,14 +118,10 @@ impl PlaneWater {
         let cd = DMatrix::from_fn(modes, footprint.len(), |m, k| {
             density * area * shapes[m][footprint[k]]
         });
-        let mut added_mass_map = DMatrix::zeros(footprint.len(), modes);
-        for (m, shape) in shapes.iter().enumerate() {
-            let phi = footprint_potential(&fast, &wetted, shape)
-                .map_err(|r| format!("the impulsive solve did not converge (residual {r:e})"))?;
-            for (k, &i) in footprint.iter().enumerate() {
-                added_mass_map[(k, m)] = phi[i];
-            }
-        }
+        let added_mass_map = DMatrix::zeros(footprint.len(), modes);
+        // The dense operator computes everything from the dense S (an
+        // independent reference); the fast one by CG over FFT products.
+        let mut dense_parts = None;
         let solver = match operator {
             PlaneOperator::Dense => {
                 let s = DenseSingleLayer::new(&grid);
@@ -136,8 +132,27 @@ impl PlaneWater {
                     m[(i, i)] += scheme.a1;
                 }
                 let lu = m.lu();
+                let singular = "the plane water's M is singular";
                 let g = DMatrix::from_fn(n, free.len(), |i, j| s.get(i, free[j]) / gravity);
-                let eg = lu.solve(&g).ok_or("the plane water's M is singular")?;
+                let eg = lu.solve(&g).ok_or(singular)?;
+                // C = M⁻¹ S_{·P} Φ_P.
+                let gt = DMatrix::from_fn(n, modes, |i, m| {
+                    footprint.iter().map(|&j| s.get(i, j) * shapes[m][j]).sum()
+                });
+                let c = lu.solve(&gt).ok_or(singular)?;
+                // The impulsive map: (S_PP − S_PF S_FF⁻¹ S_FP) Φ_P.
+                let block = |r: &[usize], cl: &[usize]| {
+                    DMatrix::from_fn(r.len(), cl.len(), |i, j| s.get(r[i], cl[j]))
+                };
+                let phi_p =
+                    DMatrix::from_fn(footprint.len(), modes, |k, m| shapes[m][footprint[k]]);
+                let sigma = block(&free, &free)
+                    .cholesky()
+                    .ok_or("the free surface's single layer is not positive definite")?
+                    .solve(&(-(block(&free, &footprint) * &phi_p)));
+                let added =
+                    block(&footprint, &footprint) * &phi_p + block(&footprint, &free) * sigma;
+                dense_parts = Some((c, added));
                 Solver::Dense { eg }
             }
             PlaneOperator::Fast => Solver::Fast,
@@ -156,6 +171,18 @@ impl PlaneWater {
             added_mass_map,
             modes,
         };
+        if let Some((c, added)) = dense_parts {
+            water.c = c;
+            water.added_mass_map = added;
+            return Ok(water);
+        }
+        for (m, shape) in shapes.iter().enumerate() {
+            let phi = footprint_potential(&water.fast, &water.wetted, shape)
+                .map_err(|r| format!("the impulsive solve did not converge (residual {r:e})"))?;
+            for (k, &i) in water.footprint.iter().enumerate() {
+                water.added_mass_map[(k, m)] = phi[i];
+            }
+        }
         // C = M⁻¹ G̃, G̃ = S (Φ on the footprint): one solve a mode.
         let mut work = water.plane_work();
         let mut col = vec![0.0; n];
