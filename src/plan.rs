@@ -394,7 +394,8 @@ fn settled_problems(c: &Config, motion: &Motion) -> Vec<ConfigError> {
     for (u, unit) in st.gear.units.iter().enumerate() {
         st.gear_row(u, motion.position(0.0), &mut g);
         let force = unit.spring * (g.dot(&x) - unit.precompression);
-        if !(force < 0.0) {
+        // NaN too: a force that is not a push.
+        if force.is_nan() || force >= 0.0 {
             p.push(
                 &c.gear.path(u, "position"),
                 unit.position,

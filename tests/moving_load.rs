@@ -346,13 +346,9 @@ fn a_settled_start_is_at_rest() {
     let mut unilateral = c.clone();
     unilateral.gear_contact = GearContact::Unilateral;
     assert!(Model::new(&unilateral).is_ok());
-    for (field, edit) in [(
-        "touchdown.vz",
-        &(|c: &mut Config| c.touchdown.vz = -0.5) as &dyn Fn(&mut Config),
-    )] {
-        let mut bad = c.clone();
-        edit(&mut bad);
-        let e = Model::new(&bad).err().expect("refused").to_string();
-        assert!(e.contains(field), "{field}: {e}");
-    }
+    // A settled start with a sink rate is refused, naming the field.
+    let mut bad = c.clone();
+    bad.touchdown.vz = -0.5;
+    let e = Model::new(&bad).err().expect("refused").to_string();
+    assert!(e.contains("touchdown.vz"), "touchdown.vz: {e}");
 }

@@ -338,7 +338,7 @@ fn after_lift_off_the_deck_only_loses_energy_to_the_zone() {
         .iter()
         .filter(|x| x.events.iter().any(|e| e.0 == ContactChange::LiftOff))
         .map(|x| x.t)
-        .last()
+        .next_back()
         .expect("it lifts off");
     let air = |x: &Step| -> f64 {
         (0..nl)

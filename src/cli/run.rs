@@ -156,8 +156,7 @@ pub(crate) fn simulate(
         println!("{}", end.describe(dt));
         let aircraft = config.has_aircraft();
         for (name, value, t) in &peaks.peaks {
-            if !aircraft && landing_fsi::observe::history::AIRCRAFT_COLUMNS.contains(&name.as_ref())
-            {
+            if !aircraft && landing_fsi::observe::history::AIRCRAFT_COLUMNS.contains(name) {
                 continue;
             }
             // A peak at t = 0 is the start (a touchdown's impact, a parked

@@ -260,6 +260,7 @@ impl FastHistory {
     /// added-mass map is wanted, the absorbing zone's columns with their
     /// extra scale e_j (column j of G scaled by w4 + e_j, D12) and any
     /// further right sides to solve M x = b for (the incident waves').
+    #[allow(clippy::too_many_arguments)] // each is one of the operator's distinct inputs
     pub fn build(
         mesh: &Mesh,
         kernel: &Kernel,
