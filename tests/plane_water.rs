@@ -247,3 +247,49 @@ fn the_footprint_potential_leaves_the_free_surface_at_rest_and_matches_a_dense_s
     assert!(worst < 1e-10 * peak);
     assert!(f.iter().all(|&i| phi[i] == 0.0));
 }
+
+/// A plate L × B heaving with the free surface at rest: its impulsive
+/// added mass per breadth over the 2-D strip's (π/8) ρ L², on `per_l`
+/// panels a length with a margin of L on every side.
+fn strip_ratio(b_over_l: f64, per_l: usize) -> f64 {
+    use landing_fsi::water::plane::impulsive::impulsive_added_mass;
+    let (l, b) = (1.0, b_over_l);
+    let h = l / per_l as f64;
+    let (nx, ny) = (3 * per_l, ((b + 2.0 * l) / h).round() as usize);
+    let grid = PlaneGrid::centred(nx, ny, h);
+    let wetted: Vec<bool> = grid
+        .centres()
+        .iter()
+        .map(|(x, y)| x.abs() < 0.5 * l && y.abs() < 0.5 * b)
+        .collect();
+    let fast = FastSingleLayer::new(&grid);
+    let m = impulsive_added_mass(&fast, &wetted, &[vec![1.0; grid.len()]], h, 1.0).unwrap();
+    m[(0, 0)] / b / (PI / 8.0 * l * l)
+}
+
+#[test]
+fn a_long_plates_added_mass_per_breadth_tends_to_the_2d_strips() {
+    // The 2-D limit of the 3-D water: a strip of length L heaving under a
+    // free surface at rest has the added mass (π/8) ρ L² per breadth, half
+    // of a plate's π ρ (L/2)² in open water. A plate L × B falls short of
+    // it by its two ends' share, of order L/B. Each ratio is extrapolated
+    // in the panel size (4 and 8 panels a length: the edge singularity
+    // makes the error first order; 8 and 16 give the same to 0.3 %).
+    let ratio = |b_over_l: f64| 2.0 * strip_ratio(b_over_l, 8) - strip_ratio(b_over_l, 4);
+    let (r2, r4, r8) = (ratio(2.0), ratio(4.0), ratio(8.0));
+    let limit = 2.0 * r8 - r4;
+    println!("A / (B π ρ L²/8): {r2:.4} (B = 2L), {r4:.4} (4L), {r8:.4} (8L); ends' share × B/L: {:.3} {:.3} {:.3}; extrapolated in B: {limit:.4}",
+        (1.0 - r2) * 2.0, (1.0 - r4) * 4.0, (1.0 - r8) * 8.0);
+    assert!(
+        r2 < r4 && r4 < r8 && r8 < 1.0,
+        "not rising toward the strip's"
+    );
+    for (r, bl) in [(r2, 2.0), (r4, 4.0), (r8, 8.0)] {
+        let ends = (1.0 - r) * bl;
+        assert!(
+            (0.35..0.55).contains(&ends),
+            "B = {bl} L: the ends' share × B/L = {ends}"
+        );
+    }
+    assert!((limit - 1.0).abs() < 0.02, "extrapolated to B → ∞: {limit}");
+}
