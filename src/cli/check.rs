@@ -70,25 +70,24 @@ pub(crate) fn check(path: Option<&Path>, json: bool) -> Result<ExitCode, Failure
     }
     let config = load(path)?;
     if config.is_plate() {
-        let report = landing_fsi::tools::plate_check::PlateCheckReport::new(&config);
-        if json {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&report).expect("report serialises")
-            );
-        } else {
-            println!("{report}");
-        }
-        return Ok(ExitCode::SUCCESS);
+        print(
+            &landing_fsi::tools::plate_check::PlateCheckReport::new(&config),
+            json,
+        );
+    } else {
+        print(&CheckReport::new(&config), json);
     }
-    let report = CheckReport::new(&config);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A report as JSON, or as its text.
+fn print<R: serde::Serialize + std::fmt::Display>(report: &R, json: bool) {
     if json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&report).expect("report serialises")
+            serde_json::to_string_pretty(report).expect("report serialises")
         );
     } else {
         println!("{report}");
     }
-    Ok(ExitCode::SUCCESS)
 }

@@ -16,23 +16,7 @@ impl Config {
             p.positive("water.density", c.water.density);
             plate_problems(c, fp, &mut p);
             if !c.has_aircraft() {
-                let given = [
-                    ("gear", !c.gear.is_absent()),
-                    ("touchdown", c.touchdown.origin == TouchdownOrigin::Given),
-                    ("start", c.start.is_some()),
-                    ("motion", c.motion.is_some()),
-                    ("rotation", c.rotation.is_some()),
-                    ("lift", c.lift.is_some()),
-                ];
-                for (name, there) in given {
-                    if there {
-                        p.push(
-                            name,
-                            "",
-                            "belongs to an aircraft, and there is no landing_beam".into(),
-                        );
-                    }
-                }
+                stray_aircraft_parts(c, &mut p, "");
             }
             wave_problems(c, &mut p);
             time_problems(c, &mut p);
@@ -473,6 +457,16 @@ fn platform_alone_problems(c: &Config, p: &mut Problems) {
         );
         return;
     }
+    stray_aircraft_parts(
+        c,
+        p,
+        ": give the aircraft's landing_beam too, or leave it out for the platform in waves alone",
+    );
+}
+
+/// Without a landing_beam, each part of an aircraft the document still
+/// gives is refused, the rule followed by `advice`.
+fn stray_aircraft_parts(c: &Config, p: &mut Problems, advice: &str) {
     let given = [
         ("gear", !c.gear.is_absent()),
         ("touchdown", c.touchdown.origin == TouchdownOrigin::Given),
@@ -486,7 +480,7 @@ fn platform_alone_problems(c: &Config, p: &mut Problems) {
             p.push(
                 name,
                 "",
-                "belongs to an aircraft, and there is no landing_beam: give the aircraft's landing_beam too, or leave it out for the platform in waves alone".into(),
+                format!("belongs to an aircraft, and there is no landing_beam{advice}"),
             );
         }
     }

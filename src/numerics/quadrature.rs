@@ -54,3 +54,24 @@ pub fn composite_gauss(x0: f64, x1: f64, panels: usize, points: usize) -> (Vec<f
     }
     (nodes, weights)
 }
+
+/// A Gauss rule of `points` a panel on [0, `end`] for integrands whose
+/// scale grows with the distance from 0 (Fourier integrals over a
+/// wavenumber): each panel is a quarter of its start's distance from 0,
+/// but at least `min_step` and at most `max_step` (the integrand's fastest
+/// wave), the last cut at `end`.
+pub fn graded_gauss(end: f64, min_step: f64, max_step: f64, points: usize) -> (Vec<f64>, Vec<f64>) {
+    let (t, w) = gauss_legendre(points);
+    let (mut nodes, mut weights) = (Vec::new(), Vec::new());
+    let mut at = 0.0f64;
+    while at < end {
+        let next = (at + (0.25 * at).max(min_step).min(max_step)).min(end);
+        let (mid, half) = (0.5 * (at + next), 0.5 * (next - at));
+        for (ti, wi) in t.iter().zip(&w) {
+            nodes.push(mid + half * ti);
+            weights.push(half * wi);
+        }
+        at = next;
+    }
+    (nodes, weights)
+}

@@ -8,7 +8,7 @@
 //! `w(x, y) = (1/4π²) ∫∫ p̂(κ) e^{iκ·r} / (D|κ|⁴ + k) dκ`,
 //! with ℓ = (D/k)^¼ the characteristic length.
 
-use crate::numerics::quadrature::composite_gauss;
+use crate::numerics::quadrature::{composite_gauss, graded_gauss};
 use std::f64::consts::PI;
 
 /// Hertz's deflection under a point load `p` (N): `P / (8 √(D k))` (m).
@@ -31,19 +31,7 @@ pub fn patch_centre_deflection(p: f64, sx: f64, sy: f64, d: f64, k: f64) -> f64 
     let ell = (d / k).powf(0.25);
     let kmax = 400.0 / ell + 400.0 / sx.min(sy);
     let wave = 2.0 * PI / sx.max(sy);
-    let mut edges = vec![0.0];
-    let mut at = 0.0f64;
-    while at < kmax {
-        at = (at + (0.25 * at).max(0.1 / ell).min(wave)).min(kmax);
-        edges.push(at);
-    }
-    let mut kappa = Vec::new();
-    let mut wk = Vec::new();
-    for e in edges.windows(2) {
-        let (n, w) = composite_gauss(e[0], e[1], 1, 16);
-        kappa.extend(n);
-        wk.extend(w);
-    }
+    let (kappa, wk) = graded_gauss(kmax, 0.1 / ell, wave, 16);
     let (theta, wt) = composite_gauss(0.0, 0.5 * PI, 32, 16);
     let sinc = |u: f64| {
         if u.abs() < 1e-8 {

@@ -179,29 +179,24 @@ impl FastSingleLayer {
         out: &mut [f64],
         s: &mut FastScratch,
     ) {
-        let (nx, ny, mx, my) = (self.nx, self.ny, self.mx, self.my);
-        let mut field = std::mem::take(&mut s.field);
-        field.iter_mut().for_each(|z| *z = Complex::new(0.0, 0.0));
-        for i in 0..nx {
-            for j in 0..ny {
-                field[i * my + j] = Complex::new(x[i * ny + j], 0.0);
-            }
-        }
-        transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, false);
-        for (z, e) in field.iter_mut().zip(&self.spectrum) {
-            *z /= a + k * e.re.max(0.0);
-        }
-        transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, true);
-        for i in 0..nx {
-            for j in 0..ny {
-                out[i * ny + j] = field[i * my + j].re;
-            }
-        }
-        s.field = field;
+        self.through_spectrum(x, out, s, |z, e| *z /= a + k * e.re.max(0.0));
     }
 
     /// `out = S x` (panel order of the grid).
     pub fn apply(&self, x: &[f64], out: &mut [f64], s: &mut FastScratch) {
+        self.through_spectrum(x, out, s, |z, e| *z *= e);
+    }
+
+    /// x embedded in the circulant's field, transformed, each frequency
+    /// changed by `op` with the circulant's eigenvalue there, transformed
+    /// back (Fft::inverse scales by 1/n in each direction) and read out.
+    fn through_spectrum(
+        &self,
+        x: &[f64],
+        out: &mut [f64],
+        s: &mut FastScratch,
+        op: impl Fn(&mut Complex, &Complex),
+    ) {
         let (nx, ny, mx, my) = (self.nx, self.ny, self.mx, self.my);
         let mut field = std::mem::take(&mut s.field);
         field.iter_mut().for_each(|z| *z = Complex::new(0.0, 0.0));
@@ -212,10 +207,9 @@ impl FastSingleLayer {
         }
         transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, false);
         for (z, e) in field.iter_mut().zip(&self.spectrum) {
-            *z *= e;
+            op(z, e);
         }
         transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, true);
-        // Fft::inverse scales by 1/n in each direction.
         for i in 0..nx {
             for j in 0..ny {
                 out[i * ny + j] = field[i * my + j].re;

@@ -13,7 +13,7 @@
 //! is regular; at or above it waves radiate and this module refuses. At
 //! U = 0 it is [`crate::structure::plate_static`]'s patch integral.
 
-use crate::numerics::quadrature::composite_gauss;
+use crate::numerics::quadrature::{composite_gauss, graded_gauss};
 use crate::water::steady::FloatingBeam;
 use std::f64::consts::PI;
 
@@ -81,18 +81,7 @@ impl FloatingPlate {
         let ell = self.characteristic_length();
         let kmax = 400.0 / ell + 40.0 / sx.min(sy);
         let wave = 2.0 * PI / sx.max(sy).max(xi.abs()).max(y.abs());
-        let mut edges = vec![0.0];
-        let mut at = 0.0f64;
-        while at < kmax {
-            at = (at + (0.25 * at).max(0.1 / ell).min(wave)).min(kmax);
-            edges.push(at);
-        }
-        let (mut kappa, mut wk) = (Vec::new(), Vec::new());
-        for e in edges.windows(2) {
-            let (n, w) = composite_gauss(e[0], e[1], 1, 16);
-            kappa.extend(n);
-            wk.extend(w);
-        }
+        let (kappa, wk) = graded_gauss(kmax, 0.1 / ell, wave, 16);
         let (theta, wt) = composite_gauss(0.0, 0.5 * PI, 64, 16);
         let sinc = |v: f64| {
             if v.abs() < 1e-8 {
