@@ -30,6 +30,8 @@ fn main() {
         stiffness: k,
         damping: c,
         free_length: 0.1,
+        lateral: 0.0,
+        footprint: None,
     };
     three.gear_contact = GearContact::Unilateral;
     three.gear = GearSpec::Units(vec![

@@ -49,6 +49,7 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
         if let Some(waves) = &mut config.waves {
             resolve_waves(waves, g, depth);
         }
+        resolve_plate_water(&mut config);
         return Ok(config);
     }
     // The operator: `fast` wherever it applies; asked for where it
@@ -80,6 +81,22 @@ pub fn resolve(config: Config) -> Result<Config, ConfigErrors> {
     let landing_points = if config.has_aircraft() { 21 } else { 0 };
     config.output.landing_points.get_or_insert(landing_points);
     Ok(config)
+}
+
+/// The 3-D water's defaults: the panel side (the largest at most a tenth
+/// of the plate's shorter side that divides both sides), a margin of the
+/// plate's breadth all round, and the fast operator.
+fn resolve_plate_water(config: &mut Config) {
+    let fp = config.floating_plate.as_ref().expect("a plate");
+    let (length, breadth) = (fp.length, fp.breadth);
+    let w = &mut config.water;
+    w.panel_size.get_or_insert_with(|| {
+        crate::config::plate_rules::default_panel_size(length, breadth)
+            .expect("the rules require a panel_size where none divides")
+    });
+    w.margin
+        .get_or_insert(crate::config::Margin::Uniform(breadth));
+    w.operator.get_or_insert(WaterOperator::Fast);
 }
 
 /// The 2-D water's defaults: the free-surface element length L/N_S, the
@@ -117,8 +134,39 @@ fn resolve_beam_water(config: &mut Config) {
 pub fn written(config: &Config) -> Config {
     let mut c = config.clone();
     if c.is_plate() {
-        return c;
+        written_plate_water(&mut c);
+    } else {
+        written_beam_water(config, &mut c);
     }
+    let tm = &mut c.time;
+    if tm.newmark_alpha == Some(0.25) {
+        tm.newmark_alpha = None;
+    }
+    if tm.newmark_delta == Some(0.5) {
+        tm.newmark_delta = None;
+    }
+    if tm.rho_infinity == Some(DEFAULT_RHO_INFINITY) {
+        tm.rho_infinity = None;
+    }
+    if !c.has_aircraft() && c.output.landing_points == Some(0) {
+        c.output.landing_points = None;
+    }
+    let (g, depth) = (c.gravity, c.water.depth);
+    if let Some(w) = &mut c.waves {
+        let default_ramp = DEFAULT_RAMP_PERIODS * crate::water::incident::period(w, g, depth);
+        match w {
+            Waves::Regular { ramp, .. } | Waves::Irregular { ramp, .. } => {
+                if *ramp == Some(default_ramp) {
+                    *ramp = None;
+                }
+            }
+        }
+    }
+    c
+}
+
+/// The 2-D water's derived defaults left out ([`written`]).
+fn written_beam_water(config: &Config, c: &mut Config) {
     let fb = &c.floating_beam;
     let half = 0.5 * fb.length;
     if c.output.floating_points.as_deref() == Some(&[-half, -0.5 * half, 0.0, 0.5 * half, half][..])
@@ -150,31 +198,23 @@ pub fn written(config: &Config) -> Config {
     if c.water.operator == Some(default_operator) {
         c.water.operator = None;
     }
-    let tm = &mut c.time;
-    if tm.newmark_alpha == Some(0.25) {
-        tm.newmark_alpha = None;
+}
+
+/// The 3-D water's derived defaults left out ([`written`]): the panel
+/// side, the margin (the breadth all round) and the fast operator.
+fn written_plate_water(c: &mut Config) {
+    let fp = c.floating_plate.as_ref().expect("a plate");
+    let (length, breadth) = (fp.length, fp.breadth);
+    let w = &mut c.water;
+    if w.panel_size == crate::config::plate_rules::default_panel_size(length, breadth) {
+        w.panel_size = None;
     }
-    if tm.newmark_delta == Some(0.5) {
-        tm.newmark_delta = None;
+    if w.margin == Some(crate::config::Margin::Uniform(breadth)) {
+        w.margin = None;
     }
-    if tm.rho_infinity == Some(DEFAULT_RHO_INFINITY) {
-        tm.rho_infinity = None;
+    if w.operator == Some(WaterOperator::Fast) {
+        w.operator = None;
     }
-    if !c.has_aircraft() && c.output.landing_points == Some(0) {
-        c.output.landing_points = None;
-    }
-    let (g, depth) = (c.gravity, c.water.depth);
-    if let Some(w) = &mut c.waves {
-        let default_ramp = DEFAULT_RAMP_PERIODS * crate::water::incident::period(w, g, depth);
-        match w {
-            Waves::Regular { ramp, .. } | Waves::Irregular { ramp, .. } => {
-                if *ramp == Some(default_ramp) {
-                    *ramp = None;
-                }
-            }
-        }
-    }
-    c
 }
 
 /// The incident waves' defaults: the ramp (two periods, the peak period of
@@ -288,7 +328,7 @@ fn gear_problems(c: &Config) -> Vec<ConfigError> {
 /// aircraft is on it: a landing's whole run, a take-off's until lift-off.
 fn motion_problems(c: &Config) -> Vec<ConfigError> {
     let mut p = Problems::default();
-    let (fb, t) = (&c.floating_beam, &c.touchdown);
+    let t = &c.touchdown;
     let motion = match Motion::phases(c) {
         Ok(m) => m,
         Err(e) => {
@@ -303,7 +343,7 @@ fn motion_problems(c: &Config) -> Vec<ConfigError> {
     };
     let (horizon, until) = on_deck_until(c, &motion);
     let units = c.gear.units();
-    let half = 0.5 * fb.length;
+    let half = 0.5 * c.deck_length();
     let (lo, hi) = motion.range(horizon);
     if lo >= -half && hi <= half {
         for (i, u) in units.iter().enumerate() {

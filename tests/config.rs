@@ -99,9 +99,40 @@ fn waves_for(path: &str) -> Value {
 /// The shipped plate (`floating_plate` in place of `floating_beam`).
 const PLATE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/megafloat-plate.json");
 
+/// The shipped plate with an aircraft (Endo and Yago's carriage).
+const PLATE_LANDING: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/examples/plate-car-running-7.1.json"
+);
+
+/// Fields only a plate's landing holds: the aircraft's roll, its place
+/// across the deck, the 3-D water's grid.
+const PLATE_LANDING_ONLY: [&str; 6] = [
+    "landing_beam.roll_inertia",
+    "touchdown.y",
+    "water.panel_size",
+    "water.margin",
+    "water.margin.x",
+    "water.margin.y",
+];
+
+/// The plate landing resolved, with its roll and the margin per direction
+/// where a path asks for them.
+fn plate_landing_for(path: &str) -> Value {
+    let mut doc = resolved(&parse(&std::fs::read_to_string(PLATE_LANDING).unwrap()).unwrap());
+    doc["landing_beam"]["roll_inertia"] = json!(0.5);
+    if path.starts_with("water.margin") {
+        doc["water"]["margin"] = json!({ "x": 9.75, "y": 3.9 });
+    }
+    doc
+}
+
 /// The full document that holds `path`.
 fn full_for(path: &str, landing: &Value, take_off: &Value) -> Value {
     let top = path.split('.').next().unwrap();
+    if PLATE_LANDING_ONLY.contains(&path) {
+        return plate_landing_for(path);
+    }
     if top == "floating_plate" {
         return resolved(&parse(&std::fs::read_to_string(PLATE).unwrap()).unwrap());
     }
@@ -347,6 +378,12 @@ fn schema_properties_are_exactly_the_struct_fields() {
             "floating_plate.modes",
             "floating_plate.modes.x",
             "floating_plate.modes.y",
+            "landing_beam.roll_inertia",
+            "touchdown.y",
+            "water.panel_size",
+            "water.margin",
+            "water.margin.x",
+            "water.margin.y",
             "waves",
             "waves.kind",
             "waves.amplitude",
@@ -505,8 +542,8 @@ fn schema_required_and_defaults_agree_with_serde() {
     }
     let full = landing;
     assert_eq!(
-        defaults, 14,
-        "defaults: wetted_surface, gtilde_rule, scheme, α, δ, initial_state, output, landing_points, gear_contact, pitch, pitch_rate, settled, lift.fraction, start.vx"
+        defaults, 15,
+        "defaults: wetted_surface, gtilde_rule, scheme, α, δ, initial_state, output, landing_points, gear_contact, pitch, pitch_rate, settled, lift.fraction, start.vx, touchdown.y"
     );
     // time.rho_infinity: optional beside time.scheme = "generalized-alpha",
     // and omitting it is the documented 0.8.
@@ -633,9 +670,10 @@ fn schema_is_as_strict_as_serde_and_no_stricter_than_validation() {
             .cloned(),
     );
     // The root, the six sections, the gear (object form), the lift, the
-    // absorbing zone, a take-off's start and rotation, the waves, and the
-    // plate with its modes per direction.
-    assert_eq!(objects.len(), 15);
+    // absorbing zone, a take-off's start and rotation, the waves, the
+    // plate with its modes per direction, and its water's margin per
+    // direction.
+    assert_eq!(objects.len(), 16);
     for o in &objects {
         let mut doc = full_for(o, &full, &take_off);
         set(&mut doc, &join(o, "bogus"), json!(1));

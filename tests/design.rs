@@ -326,7 +326,7 @@ fn shear_residuals(model: &Model, f: &Frame<'_>) -> Vec<(f64, f64, f64)> {
     let fb = &c.floating_beam;
     let o = f.obs;
     let a = 0.5 * fb.length;
-    let fl = &model.structure.floating;
+    let fl = model.structure.floating_beam();
     let mesh = f.mesh;
     let bounds: Vec<(f64, f64)> = mesh.elements[mesh.interface.clone()]
         .iter()
@@ -774,7 +774,7 @@ fn parked_unit_values_converge_to_the_closed_forms() {
     model.design.evaluate(&o, &mut d);
     let u = d.units.clone();
     assert_eq!(u.moment.len(), 1);
-    let modal = static_modal(&c, &model.structure.floating, p, xc);
+    let modal = static_modal(&c, model.structure.floating_beam(), p, xc);
     for (a, b) in o.big_q.iter().zip(&modal) {
         assert!((a - b).abs() < 1e-9 * modal[0].abs(), "{a} vs {b}");
     }
@@ -886,6 +886,8 @@ fn unit_values_are_the_output_point_values_where_they_coincide_and_bound_the_env
                 stiffness: 0.5 * g.stiffness,
                 damping: 0.5 * g.damping,
                 free_length: g.free_length,
+                lateral: 0.0,
+                footprint: None,
             })
             .collect(),
     );

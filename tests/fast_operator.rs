@@ -214,8 +214,8 @@ fn gtilde_by_products_matches_the_reference_quadrature() {
                 let st = landing_fsi::structure::modal::Structure::new(&c);
                 let mesh = landing_fsi::water::mesh::Mesh::from_config(&c);
                 let r0 = c.water.log_kernel_length.unwrap();
-                let a = gtilde(&mesh, &st.floating, rule, r0);
-                let b = gtilde_by_products(&mesh, &st.floating, rule, r0);
+                let a = gtilde(&mesh, st.floating_beam(), rule, r0);
+                let b = gtilde_by_products(&mesh, st.floating_beam(), rule, r0);
                 let peak = (0..a.nrows())
                     .flat_map(|i| (0..a.ncols()).map(move |m| (i, m)))
                     .fold(0.0f64, |p, (i, m)| p.max(a[(i, m)].abs()));

@@ -352,11 +352,11 @@ fn gtilde_over_a_bed_by_products_matches_the_reference() {
             let st = landing_fsi::structure::modal::Structure::new(&c);
             let mesh = landing_fsi::water::mesh::Mesh::from_config(&c);
             let r0 = c.water.log_kernel_length.unwrap();
-            let deep = gtilde_with(&mesh, &st.floating, rule, &Kernel::deep(r0));
+            let deep = gtilde_with(&mesh, st.floating_beam(), rule, &Kernel::deep(r0));
             for h in [2.0 * c.floating_beam.draft, 5.0] {
                 let k = Kernel::new(r0, Some(h));
-                let a = gtilde_with(&mesh, &st.floating, rule, &k);
-                let b = gtilde_by_products_with(&mesh, &st.floating, rule, &k);
+                let a = gtilde_with(&mesh, st.floating_beam(), rule, &k);
+                let b = gtilde_by_products_with(&mesh, st.floating_beam(), rule, &k);
                 let cells = || (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |m| (i, m)));
                 let peak = cells().fold(0.0f64, |p, (i, m)| p.max(a[(i, m)].abs()));
                 let worst = cells().fold(0.0f64, |p, (i, m)| p.max((a[(i, m)] - b[(i, m)]).abs()));

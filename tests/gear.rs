@@ -17,6 +17,8 @@ fn unit(name: &str, position: f64, k: f64, c: f64, l: f64) -> GearUnit {
         stiffness: k,
         damping: c,
         free_length: l,
+        lateral: 0.0,
+        footprint: None,
     }
 }
 

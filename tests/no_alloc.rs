@@ -140,6 +140,8 @@ fn stepping_does_not_allocate() {
         stiffness: k,
         damping: 0.0,
         free_length: 0.1,
+        lateral: 0.0,
+        footprint: None,
     };
     c.gear_contact = GearContact::Unilateral;
     c.gear = GearSpec::Units(vec![

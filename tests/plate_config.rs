@@ -132,12 +132,13 @@ fn the_plates_fields_are_checked_by_name_value_and_rule() {
         "water.depth = 0.5",
         "must exceed floating_plate.draft = 1 m",
     );
-    // An aircraft needs the 3-D water and gear units across the deck.
+    // An aircraft on the plate meets the gear's rules against the plate's
+    // deck (the paper's touchdown is below the 3 m plate's top).
     let mut landing = doc(PLATE);
     for key in ["landing_beam", "gear", "touchdown"] {
         landing[key] = doc(PAPER)[key].clone();
     }
-    refused_with(&landing, "landing_beam", "needs the 3-D water");
+    refused_with(&landing, "touchdown.z = 0.15", "inside the deck");
 }
 
 #[test]
@@ -189,7 +190,14 @@ fn check_lists_the_dry_modes_ascending_with_the_rigid_ones_at_zero() {
         text.contains("bending along X: 2 nodal lines across"),
         "{text}"
     );
-    assert!(text.contains("run             refused"), "{text}");
+    assert!(
+        text.contains("run             runs with --no-archive"),
+        "{text}"
+    );
+    assert!(
+        text.contains("water           deep, on 224 × 36 = 8064 square panels of 5 m"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -203,7 +211,9 @@ fn run_refuses_a_plate_before_it_writes_anything() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("floating_plate: a plate floats on 3-D water, which is not in this build yet"),
+        err.contains(
+            "a floating_plate's run archive (its 3-D fields in MCAP) is not in this build yet"
+        ),
         "{err}"
     );
     assert!(!archive.exists());

@@ -534,7 +534,7 @@ fn a_slowly_accelerating_load_tracks_the_steady_response() {
             .push((f.obs.x_contact, f.obs.big_q.clone()))
     });
     let s = out.into_inner().unwrap();
-    let fl = &model.structure.floating;
+    let fl = model.structure.floating_beam();
     let p = 20.0 * 1.0 * g;
     let winkler = beam.winkler(p, 0.0);
     for target in [0.2, 0.3, 0.4, 0.5, 0.6] {

@@ -5,6 +5,7 @@ pub(crate) mod check;
 pub(crate) mod compare;
 pub(crate) mod info;
 pub(crate) mod input;
+pub(crate) mod plate_run;
 pub(crate) mod rao;
 pub(crate) mod run;
 pub(crate) mod sweep;

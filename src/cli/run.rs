@@ -6,6 +6,7 @@ use crate::cli::input::{load, Failure, EXIT_DIVERGED, EXIT_INTERRUPTED};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use landing_fsi::archive::{ArchiveError, ArchiveOptions, ArchiveReader, ArchiveWriter, Topic};
+use landing_fsi::observe::plate::{PlateFrame, PlateObserver};
 use landing_fsi::observe::time_text;
 use landing_fsi::observe::{CsvHistory, Fanout, Frame, Observer, Peaks, RunEnd};
 use landing_fsi::{Config, Model, Simulation};
@@ -104,6 +105,11 @@ pub(crate) fn simulate(
             .build_global()
             .context("setting up the thread pool")?;
     }
+    if config.is_plate() && !args.no_archive {
+        return Err(Failure::Input(
+            "error: a floating_plate's run archive (its 3-D fields in MCAP) is not in this build yet: run it with --no-archive and --history FILE for its headline history".into(),
+        ));
+    }
     if !args.no_archive && !args.force && args.output.exists() {
         return Err(Failure::Input(format!(
             "error: {} exists; use --force to overwrite it or -o to name another file",
@@ -121,6 +127,9 @@ pub(crate) fn simulate(
         let stop = stop.clone();
         ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
             .context("installing the Ctrl-C handler")?;
+    }
+    if config.is_plate() {
+        return crate::cli::plate_run::simulate_plate(config, args, &stop);
     }
     let model = Model::new(config).map_err(|e| Failure::Input(format!("error: {e}")))?;
     let mut csv = match &args.history {
@@ -175,12 +184,17 @@ pub(crate) fn simulate(
             println!("archive: {}", args.output.display());
         }
     }
-    Ok(match end {
+    Ok(exit_code(&end, dt, "the archive and history hold"))
+}
+
+/// The exit code of a run's end, with its message on stderr.
+pub(crate) fn exit_code(end: &RunEnd, dt: f64, kept: &str) -> ExitCode {
+    match end {
         RunEnd::Completed { .. } => ExitCode::SUCCESS,
         RunEnd::Interrupted { steps } => {
             eprintln!(
-                "interrupted at step {steps} (t = {} s): the archive and history hold every step done",
-                time_text(steps as u64, dt)
+                "interrupted at step {steps} (t = {} s): {kept} every step done",
+                time_text(*steps as u64, dt)
             );
             ExitCode::from(EXIT_INTERRUPTED)
         }
@@ -188,7 +202,7 @@ pub(crate) fn simulate(
             eprintln!("error: the run {}", end.describe(dt));
             ExitCode::from(EXIT_DIVERGED)
         }
-    })
+    }
 }
 
 /// A progress bar on stderr that appears only once a run has taken a
@@ -202,7 +216,7 @@ pub(crate) struct Progress {
 }
 
 impl Progress {
-    fn new(steps: usize, dt: f64, quiet: bool) -> Progress {
+    pub(crate) fn new(steps: usize, dt: f64, quiet: bool) -> Progress {
         let bar = ProgressBar::with_draw_target(Some(steps as u64), ProgressDrawTarget::hidden());
         bar.set_style(
             ProgressStyle::with_template(
@@ -221,20 +235,36 @@ impl Progress {
     }
 }
 
-impl Observer for Progress {
-    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+impl Progress {
+    fn at(&mut self, step: usize) {
         if !self.enabled {
-            return Ok(());
+            return;
         }
         if !self.shown && self.start.elapsed() > Duration::from_secs(1) {
             self.bar.set_draw_target(ProgressDrawTarget::stderr());
             self.shown = true;
         }
-        self.bar.set_position(frame.obs.step as u64);
+        self.bar.set_position(step as u64);
         if self.shown {
-            self.bar
-                .set_message(time_text(frame.obs.step as u64, self.dt));
+            self.bar.set_message(time_text(step as u64, self.dt));
         }
+    }
+}
+
+impl Observer for Progress {
+    fn observe(&mut self, frame: &Frame<'_>) -> anyhow::Result<()> {
+        self.at(frame.obs.step);
+        Ok(())
+    }
+    fn finish(&mut self, _end: &RunEnd) -> anyhow::Result<()> {
+        self.bar.finish_and_clear();
+        Ok(())
+    }
+}
+
+impl PlateObserver for Progress {
+    fn observe(&mut self, frame: &PlateFrame<'_>) -> anyhow::Result<()> {
+        self.at(frame.obs.step);
         Ok(())
     }
     fn finish(&mut self, _end: &RunEnd) -> anyhow::Result<()> {

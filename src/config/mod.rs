@@ -10,6 +10,7 @@ use std::fmt;
 mod motion;
 mod parse;
 mod plate;
+pub(crate) mod plate_rules;
 pub(crate) mod problems;
 pub(crate) mod rules;
 mod waves;
@@ -128,6 +129,11 @@ pub struct LandingBeam {
     pub mass_per_length: f64,
     /// Number of dry modes M_l (including heave and pitch).
     pub modes: usize,
+    /// Roll inertia about the fuselage axis I_x (kg m²): on a plate, roll
+    /// becomes a rigid degree of freedom of the aircraft; absent, the
+    /// aircraft does not roll. Only with a `floating_plate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_inertia: Option<f64>,
 }
 
 /// The floating beam (platform).
@@ -176,6 +182,30 @@ pub struct GearUnit {
     pub damping: f64,
     /// Free length of the spring l_K (m).
     pub free_length: f64,
+    /// Y offset from the fuselage axis (m, + toward +Y): on a plate, the
+    /// unit rests on the deck at Y = touchdown.y + lateral; default 0.
+    /// Only with a `floating_plate`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub lateral: f64,
+    /// The tyres' contact rectangle: the unit's load spread uniformly over
+    /// it, centred on the contact point; absent, a point load. Only with a
+    /// `floating_plate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub footprint: Option<Footprint>,
+}
+
+/// A gear unit's contact rectangle on the deck.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Footprint {
+    /// Along X (m).
+    pub length: f64,
+    /// Along Y (m).
+    pub width: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The gear as configured: the paper's single unit at the centre, or a list.
@@ -197,6 +227,7 @@ impl LandingBeam {
             bending_stiffness: 0.0,
             mass_per_length: 0.0,
             modes: 0,
+            roll_inertia: None,
         }
     }
 
@@ -249,6 +280,8 @@ impl GearSpec {
                 stiffness: g.stiffness,
                 damping: g.damping,
                 free_length: g.free_length,
+                lateral: 0.0,
+                footprint: None,
             }],
             GearSpec::Units(u) => u.clone(),
         }
@@ -354,6 +387,10 @@ pub struct Touchdown {
     /// Height Z_0 of the landing beam's centre above the floating beam's
     /// mass centre (m); the gear spans Z_0 − h/2.
     pub z: f64,
+    /// Lateral position Y of the fuselage axis on a plate's deck (m, 0 =
+    /// its centreline); default 0. Only with a `floating_plate`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub y: f64,
     /// Horizontal speed V_X0 (m/s).
     pub vx: f64,
     /// Vertical speed V_Z0 (m/s, negative down).
@@ -398,6 +435,7 @@ impl Touchdown {
         Touchdown {
             x: 0.0,
             z: 0.0,
+            y: 0.0,
             vx: 0.0,
             vz: 0.0,
             ax: None,
@@ -426,6 +464,7 @@ impl Touchdown {
         Touchdown {
             x: s.x,
             z: 0.5 * c.floating_beam.thickness + longest,
+            y: 0.0,
             vx: s.vx,
             vz: 0.0,
             ax: None,
@@ -508,6 +547,74 @@ pub struct Water {
     /// whole water (D13); absent = infinitely deep, the paper's water.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depth: Option<f64>,
+    /// A plate's water: the side h of the grid's square panels (m); the
+    /// plate's length and breadth must be whole numbers of panels. Default
+    /// (resolved): the largest such h at most a tenth of the shorter side.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub panel_size: Option<f64>,
+    /// A plate's water: how far the free surface reaches beyond each edge
+    /// of the plate (m), rounded to whole panels. Default (resolved): the
+    /// plate's breadth each way.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margin: Option<Margin>,
+}
+
+/// Free surface beyond a plate's edges (m): the same all round, or along
+/// X (beyond each end) and along Y (beyond each side). Read from a number
+/// or an object only (not an array, which serde would take for the pair).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Margin {
+    /// Beyond every edge.
+    Uniform(f64),
+    /// Beyond the ends and beyond the sides.
+    PerDirection(MarginXY),
+}
+
+/// A margin along X and along Y.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarginXY {
+    /// Beyond each end (m).
+    pub x: f64,
+    /// Beyond each side (m).
+    pub y: f64,
+}
+
+impl<'de> Deserialize<'de> for Margin {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Margin;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a length, or an object {\"x\": length, \"y\": length}")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Margin, E> {
+                Ok(Margin::Uniform(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Margin, E> {
+                Ok(Margin::Uniform(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Margin, E> {
+                Ok(Margin::Uniform(v as f64))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Margin, A::Error> {
+                MarginXY::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(Margin::PerDirection)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Margin {
+    /// (beyond each end, beyond each side) (m).
+    pub fn xy(&self) -> (f64, f64) {
+        match *self {
+            Margin::Uniform(m) => (m, m),
+            Margin::PerDirection(MarginXY { x, y }) => (x, y),
+        }
+    }
 }
 
 /// The absorbing zone (D12): over the outer `length` of each free surface
@@ -762,6 +869,23 @@ impl Config {
     /// Whether the platform is a plate (on 3-D water), not a beam.
     pub fn is_plate(&self) -> bool {
         self.floating_plate.is_some()
+    }
+
+    /// The deck's thickness h (m): the beam's or the plate's (the gear
+    /// spans Z_0 − h/2).
+    pub fn deck_thickness(&self) -> f64 {
+        match &self.floating_plate {
+            Some(p) => p.thickness,
+            None => self.floating_beam.thickness,
+        }
+    }
+
+    /// The deck's length along X (m): the beam's or the plate's.
+    pub fn deck_length(&self) -> f64 {
+        match &self.floating_plate {
+            Some(p) => p.length,
+            None => self.floating_beam.length,
+        }
     }
 
     /// Whether this is a take-off (a `start`), not a landing.

@@ -14,8 +14,11 @@ impl Config {
         p.positive("gravity", c.gravity);
         if let Some(fp) = &c.floating_plate {
             p.positive("water.density", c.water.density);
-            plate_problems(c, fp, &mut p);
-            if !c.has_aircraft() {
+            super::plate_rules::plate_problems(c, fp, &mut p);
+            if c.has_aircraft() {
+                aircraft_problems(c, &mut p);
+                super::plate_rules::plate_aircraft_problems(c, fp, &mut p);
+            } else {
                 stray_aircraft_parts(c, &mut p, "");
             }
             wave_problems(c, &mut p);
@@ -75,6 +78,7 @@ impl Config {
         } else {
             platform_alone_problems(c, &mut p);
         }
+        super::plate_rules::plate_only_fields(c, &mut p);
         wave_problems(c, &mut p);
         let w = &c.water;
         p.positive("water.density", w.density);
@@ -234,7 +238,7 @@ impl Config {
 
 /// The aircraft's rules: the landing beam, the gear units, the touchdown
 /// or start, the motion and the lift.
-fn aircraft_problems(c: &Config, p: &mut Problems) {
+pub(super) fn aircraft_problems(c: &Config, p: &mut Problems) {
     let lb = &c.landing_beam;
     p.positive("landing_beam.length", lb.length);
     p.positive("landing_beam.bending_stiffness", lb.bending_stiffness);
@@ -595,123 +599,6 @@ fn wave_problems(c: &Config, p: &mut Problems) {
                     p.push("waves.components", n, "must be between 1 and 10000".into());
                 }
             }
-        }
-    }
-}
-
-/// The rules of a plate configuration. The 2-D water's element counts
-/// belong to a floating beam; an aircraft on a plate needs the 3-D water
-/// and gear units placed across the deck, both still to come.
-pub(crate) fn plate_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
-    if !c.floating_beam.is_absent() {
-        p.push(
-            "floating_plate",
-            "",
-            "cannot stand beside floating_beam: the platform is one or the other (a beam on 2-D water, a plate on 3-D water)".into(),
-        );
-    }
-    p.positive("floating_plate.length", fp.length);
-    p.positive("floating_plate.breadth", fp.breadth);
-    p.positive("floating_plate.thickness", fp.thickness);
-    p.positive("floating_plate.draft", fp.draft);
-    p.positive("floating_plate.bending_stiffness", fp.bending_stiffness);
-    p.positive("floating_plate.mass_per_area", fp.mass_per_area);
-    if !(fp.poisson_ratio.is_finite() && (0.0..0.5).contains(&fp.poisson_ratio)) {
-        p.push(
-            "floating_plate.poisson_ratio",
-            fp.poisson_ratio,
-            "must lie in [0, 0.5) (an isotropic plate's; 0.3 for steel, 0.2 for concrete)".into(),
-        );
-    }
-    if fp.draft.is_finite() && fp.thickness.is_finite() && fp.draft > fp.thickness {
-        p.push(
-            "floating_plate.draft",
-            fp.draft,
-            format!(
-                "must not exceed floating_plate.thickness = {} (the plate would sink)",
-                fp.thickness
-            ),
-        );
-    }
-    let (path, counts) = match fp.modes {
-        PlateModeCount::Count(n) => ("floating_plate.modes", vec![("", n)]),
-        PlateModeCount::PerDirection(FunctionCounts { x, y }) => {
-            ("floating_plate.modes", vec![(".x", x), (".y", y)])
-        }
-    };
-    for (suffix, n) in counts {
-        if !(2..=MAX_FUNCTIONS).contains(&n) {
-            p.push(
-                &format!("{path}{suffix}"),
-                n,
-                format!(
-                    "must be between 2 and {MAX_FUNCTIONS} (beam functions along a side, heave and pitch first)"
-                ),
-            );
-        }
-    }
-    let w = &c.water;
-    for (name, given) in [
-        ("interface_elements", w.interface_elements),
-        (
-            "free_surface_elements_per_side",
-            w.free_surface_elements_per_side,
-        ),
-    ] {
-        if given != ABSENT_COUNT {
-            p.push(
-                &format!("water.{name}"),
-                given,
-                "belongs to a floating_beam's 2-D water; a floating_plate floats on 3-D water, which is not in this build yet".into(),
-            );
-        }
-    }
-    for (name, given) in [
-        (
-            "water.free_surface_element_length",
-            w.free_surface_element_length.is_some(),
-        ),
-        ("water.log_kernel_length", w.log_kernel_length.is_some()),
-        ("water.absorbing_zone", w.absorbing_zone.is_some()),
-        ("water.operator", w.operator.is_some()),
-        ("output.floating_points", c.output.floating_points.is_some()),
-    ] {
-        if given {
-            p.push(
-                name,
-                "",
-                "belongs to a floating_beam's 2-D water and outputs; a floating_plate's 3-D water and outputs are not in this build yet".into(),
-            );
-        }
-    }
-    if let Some(h) = w.depth {
-        let d = fp.draft;
-        if h.is_finite() && d.is_finite() && h <= d {
-            p.push(
-                "water.depth",
-                h,
-                format!("must exceed floating_plate.draft = {d} m (the bed lies below the plate's bottom)"),
-            );
-        }
-    }
-    if c.has_aircraft() {
-        p.push(
-            "landing_beam",
-            "",
-            "an aircraft on a floating_plate needs the 3-D water and gear units placed across the deck, which are not in this build yet: leave landing_beam, gear and touchdown out to check the plate's dry modes".into(),
-        );
-    }
-    if p.0.is_empty() {
-        let md = w.density * fp.draft;
-        if ((fp.mass_per_area - md) / md).abs() > BUOYANCY_TOLERANCE {
-            p.push(
-                "floating_plate.mass_per_area",
-                fp.mass_per_area,
-                format!(
-                    "must equal water.density × floating_plate.draft = {md} (floating equilibrium, relative tolerance {BUOYANCY_TOLERANCE:e}); change floating_plate.mass_per_area to {md}, or floating_plate.draft to mass_per_area / water.density = {}",
-                    fp.mass_per_area / w.density
-                ),
-            );
         }
     }
 }

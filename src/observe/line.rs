@@ -3,8 +3,10 @@
 //! on the wetted interface, every gear unit and its contact events, and
 //! the energy balance (D5–D8), derived from the stepper's state.
 
-use crate::observe::observation::{ContactChange, ContactEvent, Energy, Observation};
-use crate::time::stepper::{GearState, Stepper};
+use crate::observe::gear::observe_gear;
+use crate::observe::observation::{Energy, Observation};
+use crate::observe::work::{carry_work, stored_structure_energy};
+use crate::time::stepper::Stepper;
 use crate::water::mesh::ElementKind;
 use nalgebra::DMatrix;
 
@@ -53,8 +55,7 @@ impl LineObservation {
         let xc = m.motion.position(t);
         let vx = m.motion.velocity(t);
         let (x, xd, xdd) = (sim.modal(), sim.modal_velocity(), sim.modal_acceleration());
-        let (prev_x, prev_xd, _) = sim.previous();
-        let prev_gear = sim.previous_gear();
+        let (prev_x, _, _) = sim.previous();
         let water = sim.water_state();
         let o = &mut *obs;
         o.step = step;
@@ -139,56 +140,7 @@ impl LineObservation {
         o.td_parts = (td_hd, td_hs);
 
         // The gear: every unit, then the aircraft's totals (D7 signs).
-        let gs = sim.gear();
-        let gear_obs = &mut o.gear;
-        let (mut spring, mut damper) = (0.0, 0.0);
-        let mut compression = f64::NEG_INFINITY;
-        o.events.clear();
-        for (u, unit) in st.gear.units.iter().enumerate() {
-            let acts = gs.acts[u];
-            let (e, ed) = (gs.ext[u], gs.ext_rate[u]);
-            let (fs, fdmp) = if acts {
-                (unit.spring * e, unit.damper * ed)
-            } else {
-                (0.0, 0.0)
-            };
-            gear_obs.x_contact[u] = xc + unit.position;
-            gear_obs.compression[u] = -e;
-            gear_obs.compression_rate[u] = -ed;
-            gear_obs.spring[u] = fs;
-            gear_obs.damper[u] = fdmp;
-            gear_obs.force[u] = fs + fdmp;
-            gear_obs.in_contact[u] = acts;
-            spring += fs;
-            damper += fdmp;
-            compression = compression.max(-e);
-            if step > 0 && acts != prev_gear.acts[u] {
-                o.events.push(ContactEvent {
-                    unit: u,
-                    kind: if acts {
-                        ContactChange::Touchdown
-                    } else {
-                        ContactChange::LiftOff
-                    },
-                    t_crossing: crossing_time(
-                        t - m.scheme.dt,
-                        m.scheme.dt,
-                        unit,
-                        prev_gear,
-                        u,
-                        (e, gs.force[u]),
-                    ),
-                });
-            }
-        }
-        o.fi_spring = spring;
-        o.fi_damper = damper;
-        // No units (no aircraft): nothing compressed.
-        o.compression = if st.gear.units.is_empty() {
-            0.0
-        } else {
-            compression
-        };
+        (o.fi_spring, o.fi_damper, o.compression) = observe_gear(sim, &mut o.gear, &mut o.events);
         o.landing_z = m
             .landing_at_centre
             .iter()
@@ -198,25 +150,7 @@ impl LineObservation {
 
         // Energies (D8).
         let mut e = Energy::default();
-        for i in 0..n {
-            e.kinetic += 0.5 * st.mass[i] * vs[i] * vs[i];
-            let k_struct = if i < nl {
-                st.stiffness[i]
-            } else {
-                st.stiffness[i] - st.hydrostatic
-            };
-            e.strain += 0.5 * k_struct * xs[i] * xs[i];
-            if i >= nl {
-                e.hydrostatic += 0.5 * st.hydrostatic * xs[i] * xs[i];
-            }
-        }
-        for (u, unit) in st.gear.units.iter().enumerate() {
-            if gs.acts[u] {
-                e.gear_spring += 0.5 * unit.spring * gs.ext[u] * gs.ext[u];
-            }
-        }
-        e.gravity = -st.constant_load_landing.dot(&x.rows(0, nl))
-            - st.constant_load_floating.dot(&x.rows(nl, n - nl));
+        stored_structure_energy(sim, &mut e);
         let mut wk = 0.0;
         let mut fs = 0.0;
         // With waves the water state is the disturbance: on the structure
@@ -297,70 +231,7 @@ impl LineObservation {
             self.zone_spring = zone_spring;
         }
         if step > 0 {
-            let prev = obs.energy;
-            e.damper_dissipated = prev.damper_dissipated;
-            e.contact_work = prev.contact_work;
-            e.gear_switching = prev.gear_switching;
-            e.lift_work = prev.lift_work;
-            let dt = m.scheme.dt;
-            // Discrete work of each unit's damper and spring over the step,
-            // in the form Newmark's average-acceleration rule balances
-            // exactly: forces averaged over the step times the displacement
-            // increment Δx = Δt v̄.
-            for (u, unit) in st.gear.units.iter().enumerate() {
-                let (a0, a1) = (prev_gear.acts[u], gs.acts[u]);
-                if !a0 && !a1 {
-                    continue;
-                }
-                let (g0, g1) = (&prev_gear.rows[u], &gs.rows[u]);
-                let (mut vbar_g0, mut vbar_g1, mut dx_g0, mut dx_g1, mut r0) =
-                    (0.0, 0.0, 0.0, 0.0, 0.0);
-                for i in 0..n {
-                    let vbar = 0.5 * (prev_xd[i] + vs[i]);
-                    let dx = xs[i] - prev_x[i];
-                    vbar_g0 += vbar * g0[i];
-                    vbar_g1 += vbar * g1[i];
-                    dx_g0 += dx * g0[i];
-                    dx_g1 += dx * g1[i];
-                    r0 += g0[i] * prev_xd[i];
-                }
-                let (e0, e1, r1) = (prev_gear.ext[u], gs.ext[u], gs.ext_rate[u]);
-                let (k, cd) = (unit.spring, unit.damper);
-                // The trapezoid's displacement increment: Δt v̄ under
-                // Newmark (its Δx, the form it balances to the bit), Δx
-                // itself under generalized-α (whose Δx ≠ Δt v̄).
-                if m.scheme.weighs_old() {
-                    (vbar_g0, vbar_g1) = (dx_g0 / dt, dx_g1 / dt);
-                }
-                if a0 && a1 {
-                    e.damper_dissipated += 0.5 * dt * cd * (vbar_g0 * r0 + vbar_g1 * r1);
-                    e.contact_work = e.contact_work + 0.5 * k * (e1 * e1 - e0 * e0)
-                        - 0.5 * k * (dx_g0 * e0 + dx_g1 * e1);
-                } else {
-                    // A unit touched down or lifted off within the step: the
-                    // trapezoid takes its force at one end only. What that
-                    // leaves unbalanced against the stored ½ K e² is the
-                    // switching term (→ 0 with Δt for undamped contact).
-                    let (s0, s1) = (f64::from(u8::from(a0)), f64::from(u8::from(a1)));
-                    e.damper_dissipated += 0.5 * dt * cd * (s0 * vbar_g0 * r0 + s1 * vbar_g1 * r1);
-                    e.gear_switching += 0.5 * k * (s1 * e1 * e1 - s0 * e0 * e0)
-                        - 0.5 * k * (s0 * dx_g0 * e0 + s1 * dx_g1 * e1);
-                }
-            }
-            e.numerical_dissipated = prev.numerical_dissipated;
-            if m.scheme.weighs_old() {
-                e.numerical_dissipated -= sim.scheme_energy_change();
-            }
-            if m.lift_at_touchdown.is_some() {
-                // Trapezoidal work of the heave lift load over Δq₁.
-                let (l0, l1) = (m.lift_load(t - dt), m.lift_load(t));
-                e.lift_work += 0.5 * (l0 + l1) * (xs[0] - prev_x[0]);
-            }
-            if m.rotation.is_some() {
-                // The rotation couple's, over Δq₂: aerodynamic work too.
-                let (r0, r1) = (m.rotation_load(t - dt), m.rotation_load(t));
-                e.lift_work += 0.5 * (r0 + r1) * (xs[1] - prev_x[1]);
-            }
+            carry_work(sim, &obs.energy, &mut e);
         }
         e.total = e.kinetic
             + e.strain
@@ -381,53 +252,6 @@ impl LineObservation {
         }
         obs.energy = e;
     }
-}
-
-/// When unit `u`'s contact changed between `t0` and `t0 + dt`. Where its
-/// gap e changed sign: the root of the Taylor expansion of e from the step
-/// before, e₀ + ė₀ s + ë₀ s²/2 (the state before the change, untouched by
-/// the new contact force: O(Δt³) for smooth motion); else (a unilateral
-/// unit its damper pulled off while still compressed) where the force
-/// K e + C ė, expanded the same way to first order, crossed zero. Linear
-/// interpolation between the steps where no root lies in the step.
-fn crossing_time(
-    t0: f64,
-    dt: f64,
-    unit: &crate::structure::gear::Unit,
-    before: &GearState,
-    u: usize,
-    (e1, f1): (f64, f64),
-) -> f64 {
-    let (e0, ed0, edd0, f0) = (
-        before.ext[u],
-        before.ext_rate[u],
-        before.ext_acc[u],
-        before.force[u],
-    );
-    let within = |s: f64| (s.is_finite() && (0.0..=dt).contains(&s)).then_some(s);
-    let linear = |a: f64, b: f64| (a - b != 0.0).then(|| (a / (a - b)).clamp(0.0, 1.0) * dt);
-    let s = if (e0 <= 0.0) != (e1 <= 0.0) {
-        // Smallest root in [0, Δt] of e₀ + ė₀ s + ½ ë₀ s².
-        let (a, b, c) = (0.5 * edd0, ed0, e0);
-        let root = if a.abs() < 1e-300 {
-            within(-c / b)
-        } else {
-            let disc = b * b - 4.0 * a * c;
-            if disc < 0.0 {
-                None
-            } else {
-                let q = -0.5 * (b + b.signum() * disc.sqrt());
-                let (r1, r2) = (q / a, c / q);
-                let (lo, hi) = (r1.min(r2), r1.max(r2));
-                within(lo).or_else(|| within(hi))
-            }
-        };
-        root.or_else(|| linear(e0, e1))
-    } else {
-        let rate = unit.spring * ed0 + unit.damper * edd0;
-        within(-f0 / rate).or_else(|| linear(f0, f1))
-    };
-    t0 + s.unwrap_or(dt)
 }
 
 fn set(dst: &mut Vec<f64>, src: &[f64]) {

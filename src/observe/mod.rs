@@ -9,11 +9,14 @@
 
 pub mod design;
 pub mod frame;
+pub(crate) mod gear;
 pub mod history;
 pub mod line;
 pub mod observation;
+pub mod plate;
 pub mod run;
 pub mod times;
+pub(crate) mod work;
 
 pub use frame::{Discard, Fanout, Frame, Observer, RunEnd};
 pub use history::{

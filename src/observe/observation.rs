@@ -112,7 +112,7 @@ pub struct GearObservation {
 }
 
 impl GearObservation {
-    fn with_units(n: usize) -> GearObservation {
+    pub(crate) fn with_units(n: usize) -> GearObservation {
         GearObservation {
             x_contact: vec![0.0; n],
             compression: vec![0.0; n],

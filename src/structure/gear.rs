@@ -12,8 +12,10 @@
 //!
 //! One unit at the centre (the paper) is the list of one.
 
+use crate::config::Footprint;
 use crate::config::{Config, GearContact};
 use crate::structure::beam_modes::BeamModes;
+use crate::structure::floating::Floating;
 use nalgebra::DVector;
 
 /// One unit, resolved for the solver.
@@ -32,7 +34,12 @@ pub struct Unit {
     /// s = l_K − (Z_0 − h/2): compression at zero modal displacement (m);
     /// the preload of an attached unit is K s.
     pub precompression: f64,
-    /// Landing-beam mode values at x̄, ψ(x̄).
+    /// Y offset from the fuselage axis (m); 0 in 2-D.
+    pub lateral: f64,
+    /// The tyres' contact rectangle on a plate; None: a point.
+    pub footprint: Option<Footprint>,
+    /// Landing-beam mode values at x̄, ψ(x̄), and on a rolling aircraft
+    /// the roll's lever, the lateral offset (m per rad).
     pub psi: DVector<f64>,
 }
 
@@ -45,6 +52,8 @@ pub struct Gear {
     pub contact: GearContact,
     /// Half the deck's length (m): beyond it a unit has no deck under it.
     pub deck_half: f64,
+    /// The fuselage axis's Y on a plate's deck (m): touchdown.y.
+    pub axis_y: f64,
 }
 
 /// Most contact-set iterations in one step before the step is refused. A
@@ -53,15 +62,25 @@ pub struct Gear {
 pub const MAX_CONTACT_ITERATIONS: usize = 32;
 
 impl Gear {
-    /// The units of a validated configuration, with the landing modes.
-    pub fn new(c: &Config, landing: &BeamModes) -> Gear {
-        let gap0 = c.touchdown.z - 0.5 * c.floating_beam.thickness;
+    /// The units of a validated configuration, with the landing modes
+    /// and, if the aircraft `rolls`, the roll coordinate after them.
+    pub fn new(c: &Config, landing: &BeamModes, rolls: bool) -> Gear {
+        let gap0 = c.touchdown.z - 0.5 * c.deck_thickness();
+        let nb = landing.len();
         let units = c
             .gear
             .units()
             .into_iter()
             .map(|u| Unit {
-                psi: DVector::from_fn(landing.len(), |i, _| landing.value(i, u.position)),
+                psi: DVector::from_fn(nb + usize::from(rolls), |i, _| {
+                    if i < nb {
+                        landing.value(i, u.position)
+                    } else {
+                        u.lateral
+                    }
+                }),
+                lateral: u.lateral,
+                footprint: u.footprint,
                 name: u.name,
                 position: u.position,
                 spring: u.stiffness,
@@ -73,7 +92,8 @@ impl Gear {
         Gear {
             units,
             contact: c.gear_contact,
-            deck_half: 0.5 * c.floating_beam.length,
+            deck_half: 0.5 * c.deck_length(),
+            axis_y: c.touchdown.y,
         }
     }
 
@@ -90,18 +110,42 @@ impl Gear {
     /// Unit `u`'s row g_u = [ψ(x̄_u); −Φ(X_C + x̄_u)] into `g` (length
     /// M_l + M_f). Past the deck's ends (a take-off's climb-out) there is no
     /// deck under the unit: Φ's part is 0, and the unit measures its height
-    /// from the deck's calm level.
-    pub fn row(&self, u: usize, floating: &BeamModes, x_contact: f64, g: &mut [f64]) {
+    /// from the deck's calm level. On a plate Φ is taken at the unit's
+    /// (X, Y), or averaged over its footprint (the part of it on the deck,
+    /// over the whole footprint's area: a uniform pressure).
+    pub fn row(&self, u: usize, floating: &Floating, x_contact: f64, g: &mut [f64]) {
         let unit = &self.units[u];
         let nl = unit.psi.len();
         g[..nl].copy_from_slice(unit.psi.as_slice());
         let x = x_contact + unit.position;
-        if self.over_deck(x) {
-            for (k, gk) in g[nl..].iter_mut().enumerate() {
-                *gk = -floating.value(k, x);
-            }
-        } else {
+        if !self.over_deck(x) {
             g[nl..].fill(0.0);
+            return;
+        }
+        let deck = &mut g[nl..];
+        match floating {
+            Floating::Beam(b) => {
+                for (k, gk) in deck.iter_mut().enumerate() {
+                    *gk = -b.value(k, x);
+                }
+            }
+            Floating::Plate(p) => {
+                let y = self.axis_y + unit.lateral;
+                match unit.footprint {
+                    None => p.values_into(x, y, deck),
+                    Some(f) => {
+                        let (a, b) = p.half_sizes();
+                        let (x0, x1) = (x - 0.5 * f.length, x + 0.5 * f.length);
+                        let (y0, y1) = (y - 0.5 * f.width, y + 0.5 * f.width);
+                        let (cx0, cx1) = (x0.max(-a), x1.min(a));
+                        let (cy0, cy1) = (y0.max(-b), y1.min(b));
+                        p.means_into(cx0, cx1, cy0, cy1, deck);
+                        let on = (cx1 - cx0) * (cy1 - cy0) / (f.length * f.width);
+                        deck.iter_mut().for_each(|v| *v *= on);
+                    }
+                }
+                deck.iter_mut().for_each(|v| *v = -*v);
+            }
         }
     }
 

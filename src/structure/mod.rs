@@ -6,6 +6,7 @@
 //! static references they are checked against ([`plate_static`]).
 
 pub mod beam_modes;
+pub mod floating;
 pub mod gear;
 pub mod modal;
 pub mod motion;

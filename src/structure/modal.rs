@@ -1,15 +1,20 @@
 //! The two beams in their dry modes and the gear between them (paper
-//! eq. 20–30, docs/model.md §4).
+//! eq. 20–30, docs/model.md §4); or the landing beam over a floating plate
+//! (docs/model.md §3b), the aircraft with a rigid roll where it has a roll
+//! inertia.
 //!
 //! Modal state x = [q; Q]: M_l landing-beam then M_f floating-beam
-//! coordinates (m). Each gear unit u couples them through its row
+//! coordinates (m); on a plate, q ends with the roll angle θ_x (rad) when
+//! the aircraft rolls. Each gear unit u couples them through its row
 //! g_u(t) = [ψ(x̄_u), −Φ(X_C(t) + x̄_u)] ([`crate::structure::gear`]): while it acts its
 //! spring and damper add K_u g_u g_uᵀ and C_u g_u g_uᵀ, the only parts of the
 //! structural matrices that change with time.
 
 use crate::config::Config;
 use crate::structure::beam_modes::BeamModes;
+use crate::structure::floating::Floating;
 use crate::structure::gear::Gear;
+use crate::structure::plate_modes::PlateModes;
 use nalgebra::{DMatrix, DVector};
 
 /// Modal model of the landing beam, floating beam and gear.
@@ -17,13 +22,17 @@ use nalgebra::{DMatrix, DVector};
 pub struct Structure {
     /// Landing-beam dry modes ψ (x̄ from its centre).
     pub landing: BeamModes,
-    /// Floating-beam dry modes Φ (X̄ from its centre).
-    pub floating: BeamModes,
-    /// Diagonal of M̃ = diag(m_l l/4 I, m_f L/4 I) (kg·m).
+    /// The platform's dry modes Φ (from its centre).
+    pub floating: Floating,
+    /// M_l: the landing beam's modes and, on a plate, its roll.
+    n_landing: usize,
+    /// Diagonal of M̃ = diag(m_l l/4 I, m_f L/4 I) (kg·m); on a plate
+    /// diag(m_l l/4 I, I_x, m_p ab/4 I) (kg m², the roll's I_x).
     pub mass: DVector<f64>,
     /// Diagonal of the constant stiffness: K^(l), K^(f) + K_d (N/m · m).
     pub stiffness: DVector<f64>,
-    /// Hydrostatic stiffness K_d = ρ g L/4 per floating mode (N).
+    /// Hydrostatic stiffness K_d = ρ g L/4 per floating mode (N); a
+    /// plate's ρ g ab/4 (N m).
     pub hydrostatic: f64,
     /// The gear units and their contact law.
     pub gear: Gear,
@@ -37,6 +46,9 @@ pub struct Structure {
 impl Structure {
     /// Build from a validated configuration.
     pub fn new(c: &Config) -> Structure {
+        if c.is_plate() {
+            return Structure::on_plate(c);
+        }
         let lb = &c.landing_beam;
         let fb = &c.floating_beam;
         let landing = BeamModes::new(
@@ -73,10 +85,11 @@ impl Structure {
         // F_g^(f) + F̄_d = (ρ d − m_f) g L/2 e_1: zero at floating equilibrium.
         constant_load_floating[0] =
             (c.water.density * fb.draft - fb.mass_per_length) * c.gravity * fb.length / 2.0;
-        let gear = Gear::new(c, &landing);
+        let gear = Gear::new(c, &landing, false);
         Structure {
             landing,
-            floating,
+            floating: Floating::Beam(floating),
+            n_landing: nl,
             mass,
             stiffness,
             hydrostatic,
@@ -86,9 +99,88 @@ impl Structure {
         }
     }
 
-    /// M_l.
+    /// The landing beam over a plate: the beam's modes as in 2-D (its
+    /// mass and stiffness now the whole aircraft's, not per width), a
+    /// rigid roll after them with the roll inertia, and the plate's modes,
+    /// whose mass m_p ab/4, stiffness m_p ab/4 ω² and hydrostatic
+    /// stiffness ρ g ab/4 are diagonal (the products' orthogonality).
+    fn on_plate(c: &Config) -> Structure {
+        let lb = &c.landing_beam;
+        let fp = c.floating_plate.as_ref().expect("a plate");
+        let landing = BeamModes::new(
+            lb.length,
+            lb.bending_stiffness,
+            lb.mass_per_length,
+            lb.modes,
+        );
+        let (cx, cy) = fp.counts();
+        let plate = PlateModes::new(
+            fp.length,
+            fp.breadth,
+            fp.bending_stiffness,
+            fp.poisson_ratio,
+            fp.mass_per_area,
+            cx,
+            cy,
+        );
+        let roll = lb.roll_inertia.filter(|_| c.has_aircraft());
+        let nb = lb.modes;
+        let nl = nb + usize::from(roll.is_some());
+        let nf = plate.len();
+        let ml = lb.mass_per_length * lb.length / 4.0;
+        let mp = fp.mass_per_area * plate.norm();
+        let hydrostatic = c.water.density * c.gravity * plate.norm();
+        let mass = DVector::from_fn(nl + nf, |i, _| match i {
+            i if i < nb => ml,
+            i if i < nl => roll.expect("the roll's inertia"),
+            _ => mp,
+        });
+        let stiffness = DVector::from_fn(nl + nf, |i, _| match i {
+            i if i < nb => ml * landing.omega()[i].powi(2),
+            i if i < nl => 0.0,
+            i => mp * plate.omega()[i - nl].powi(2) + hydrostatic,
+        });
+        let mut constant_load_landing = DVector::zeros(nl);
+        if nb > 0 {
+            constant_load_landing[0] = -lb.mass_per_length * c.gravity * lb.length / 2.0;
+        }
+        let mut constant_load_floating = DVector::zeros(nf);
+        // (ρ d − m_p) g ∫∫Φ₁ dA: zero at floating equilibrium.
+        let (a, b) = plate.half_sizes();
+        constant_load_floating[0] = (c.water.density * fp.draft - fp.mass_per_area)
+            * c.gravity
+            * plate.integral(0, -a, a, -b, b);
+        let gear = Gear::new(c, &landing, roll.is_some());
+        Structure {
+            landing,
+            floating: Floating::Plate(plate),
+            n_landing: nl,
+            mass,
+            stiffness,
+            hydrostatic,
+            gear,
+            constant_load_landing,
+            constant_load_floating,
+        }
+    }
+
+    /// M_l: the landing beam's modes, and on a plate its roll if it rolls.
     pub fn n_landing(&self) -> usize {
-        self.landing.len()
+        self.n_landing
+    }
+
+    /// The floating beam's modes, on the 2-D model's paths (its water, its
+    /// outputs), which a plate never takes.
+    ///
+    /// # Panics
+    /// On a plate's structure (a programming error).
+    pub fn floating_beam(&self) -> &BeamModes {
+        self.floating.beam().expect("a floating beam's model")
+    }
+
+    /// Whether the aircraft has a roll coordinate (the last of q).
+    pub fn rolls(&self) -> bool {
+        self.n_landing > self.landing.len()
     }
 
     /// M_f.
@@ -143,7 +235,9 @@ impl Structure {
     /// frequencies. Units off the centre couple every mode: one eigenproblem
     /// of K^(l) + Σ K_u ψ_u ψ_uᵀ.
     pub fn grounded_landing_frequencies(&self) -> Vec<f64> {
-        let nl = self.n_landing();
+        // The beam's modes (a roll is rigid and has no frequency on a
+        // grounded gear worth listing beside them).
+        let nl = self.landing.len();
         if nl == 0 {
             return Vec::new(); // no aircraft
         }

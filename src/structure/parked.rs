@@ -30,7 +30,7 @@ pub fn parked_weight(c: &Config) -> f64 {
 pub fn parked_units(c: &Config) -> Vec<ParkedUnit> {
     let units = c.gear.units();
     let weight = parked_weight(c);
-    let gap0 = c.touchdown.z - 0.5 * c.floating_beam.thickness;
+    let gap0 = c.touchdown.z - 0.5 * c.deck_thickness();
     units
         .iter()
         .enumerate()

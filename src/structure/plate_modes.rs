@@ -19,6 +19,7 @@
 //! decouple exactly and are solved apart. Mode shapes keep the products'
 //! normalisation: `∫∫ Φ_m Φ_n dA = (ab/4) δ_mn`.
 
+use crate::config::MAX_FUNCTIONS;
 use crate::numerics::quadrature::composite_gauss;
 use crate::structure::beam_modes::BeamModes;
 use nalgebra::{DMatrix, SymmetricEigen};
@@ -80,6 +81,10 @@ impl PlateModes {
         assert!(
             count_x >= 2 && count_y >= 2,
             "a plate needs at least heave, pitch and roll"
+        );
+        assert!(
+            count_x <= MAX_FUNCTIONS && count_y <= MAX_FUNCTIONS,
+            "at most {MAX_FUNCTIONS} functions a side"
         );
         // The trial functions' own frequencies are not used: unit EI and mass.
         let fx = BeamModes::new(length, 1.0, 1.0, count_x);
@@ -234,6 +239,41 @@ impl PlateModes {
             .zip(&s.coefficients)
             .map(|(&(i, j), c)| c * self.fx.integral(i, x0, x1) * self.fy.integral(j, y0, y1))
             .sum()
+    }
+
+    /// Every mode's value at (x, y) into `out` (one entry a mode): the
+    /// beam functions are evaluated once for all modes, and nothing is
+    /// allocated (a gear row each step).
+    pub fn values_into(&self, x: f64, y: f64, out: &mut [f64]) {
+        let (mut f, mut g) = ([0.0; MAX_FUNCTIONS], [0.0; MAX_FUNCTIONS]);
+        self.fx.values_into(x, &mut f[..self.fx.len()]);
+        self.fy.values_into(y, &mut g[..self.fy.len()]);
+        self.combine(&f, &g, out);
+    }
+
+    /// Every mode's mean over the rectangle [x0, x1] × [y0, y1] into `out`
+    /// (the exact integral over the area; dimensionless): a footprint's
+    /// share of each mode under its uniform pressure.
+    pub fn means_into(&self, x0: f64, x1: f64, y0: f64, y1: f64, out: &mut [f64]) {
+        let (mut f, mut g) = ([0.0; MAX_FUNCTIONS], [0.0; MAX_FUNCTIONS]);
+        for (i, v) in f[..self.fx.len()].iter_mut().enumerate() {
+            *v = self.fx.integral(i, x0, x1) / (x1 - x0);
+        }
+        for (j, v) in g[..self.fy.len()].iter_mut().enumerate() {
+            *v = self.fy.integral(j, y0, y1) / (y1 - y0);
+        }
+        self.combine(&f, &g, out);
+    }
+
+    fn combine(&self, f: &[f64], g: &[f64], out: &mut [f64]) {
+        for (o, s) in out.iter_mut().zip(&self.shapes) {
+            *o = s
+                .terms
+                .iter()
+                .zip(&s.coefficients)
+                .map(|(&(i, j), c)| c * f[i] * g[j])
+                .sum();
+        }
     }
 
     /// The settled modal amplitudes q_n (m) under modal loads `load`

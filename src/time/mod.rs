@@ -3,6 +3,8 @@
 //! written once over the structure's modal matrices and the water's
 //! [`crate::water::Hydrodynamics`] interface ([`stepper`]).
 
+pub mod coupled;
 pub mod model;
+pub mod plate_model;
 pub mod scheme;
 pub mod stepper;

@@ -7,6 +7,7 @@ use crate::config::Config;
 use crate::structure::modal::Structure;
 use crate::structure::motion::Motion;
 use crate::structure::sampling::DesignBasis;
+use crate::time::coupled::{system_inverse, AircraftLoads, Coupled};
 use crate::time::scheme::Scheme;
 use crate::water::line::{LineWater, WaterError};
 use crate::water::mesh::Mesh;
@@ -22,20 +23,12 @@ pub enum ModelError {
     /// The water operator is singular.
     #[error(transparent)]
     Water(#[from] WaterError),
+    /// The plate's water could not be set up.
+    #[error("the plate's water: {0}")]
+    PlaneWater(String),
     /// The structural system matrix cannot be inverted.
     #[error("the structural step matrix K̃ + m6 M̃ + a9 C̃ is singular")]
     SingularStructure,
-}
-
-/// The take-off rotation as the step applies it.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct RotationLoad {
-    /// M ψ₂′ on the pitch coordinate q₂ (N per unit width).
-    pub(crate) load: f64,
-    /// t_R, when |V_X| first reaches V_R (s).
-    pub(crate) from: f64,
-    /// t_R + duration (s).
-    pub(crate) to: f64,
 }
 
 /// Everything fixed during a run.
@@ -69,14 +62,8 @@ pub struct Model {
     pub landing_points: Vec<f64>,
     /// Landing modes at the landing beam's centre, ψ(0) (for w(0), D7).
     pub(crate) landing_at_centre: DVector<f64>,
-    /// Wing lift's modal load on the heave coordinate at the reference
-    /// speed, ½ f m_l l g (N per unit width); scaled by (V_X/V_ref)² each step.
-    pub(crate) lift_at_touchdown: Option<f64>,
-    /// The lift's reference speed V_ref (m/s): `lift.reference_speed`, or
-    /// the touchdown speed.
-    lift_reference_speed: f64,
-    /// The rotation's modal load on the pitch coordinate and when it acts.
-    pub(crate) rotation: Option<RotationLoad>,
+    /// Wing lift and the take-off rotation.
+    pub(crate) loads: AircraftLoads,
     /// ∫ f_m dX and ∫ X f_m dX over the beam (exact).
     pub(crate) mode_integrals: Vec<(f64, f64)>,
     /// Interface elements bracketing X = 0 and the weight of the first (D5).
@@ -92,7 +79,7 @@ impl Model {
                 crate::config::ConfigError {
                     path: "floating_plate".into(),
                     value: String::new(),
-                    rule: "a plate floats on 3-D water, which is not in this build yet (issue 26): `landing-fsi check` lists the plate's dry modes; a floating_beam runs on 2-D water".into(),
+                    rule: "is not the 2-D model's (a floating_beam on a line of elements): a plate on 3-D water is built by time::plate_model::PlateModel, which `landing-fsi run` chooses for it".into(),
                 },
             ])));
         }
@@ -101,23 +88,14 @@ impl Model {
         let nm = Scheme::from_config(&c.time);
         let fb = &c.floating_beam;
         let mesh = Mesh::from_config(c);
-        let water = LineWater::new(mesh, &structure.floating, c, nm)?;
+        let water = LineWater::new(mesh, structure.floating_beam(), c, nm)?;
         let (nl, nf) = (structure.n_landing(), structure.n_floating());
-        let n = nl + nf;
         let mesh = &water.mesh;
         let ns = mesh.interface.len();
         let fluid_damping = water.damping();
-        let mut s0 = DMatrix::zeros(n, n);
-        for i in 0..n {
-            s0[(i, i)] = structure.stiffness[i] + nm.m6 * structure.mass[i];
-        }
-        for i in 0..nf {
-            for j in 0..nf {
-                s0[(nl + i, nl + j)] += nm.a9 * fluid_damping[(i, j)];
-            }
-        }
-        let system_inverse = s0.try_inverse().ok_or(ModelError::SingularStructure)?;
-        let fl = &structure.floating;
+        let system_inverse =
+            system_inverse(&structure, &nm, &fluid_damping).ok_or(ModelError::SingularStructure)?;
+        let fl = structure.floating_beam();
         let centres: Vec<f64> = mesh.elements[mesh.interface.clone()]
             .iter()
             .map(|e| e.centre[0])
@@ -135,28 +113,8 @@ impl Model {
             structure.landing.value(m, landing_points[i])
         });
         let landing_at_centre = DVector::from_fn(nl, |m, _| structure.landing.value(m, 0.0));
-        // A uniform load p along the landing beam loads only heave:
-        // p ∫ψ dx̄ = (p l/2) e_1, the weight's own distribution.
-        let lift_at_touchdown = c.lift.as_ref().map(|l| {
-            0.5 * l.fraction * c.landing_beam.mass_per_length * c.landing_beam.length * c.gravity
-        });
-        let lift_reference_speed = c
-            .lift
-            .as_ref()
-            .and_then(|l| l.reference_speed)
-            .unwrap_or(c.touchdown.vx);
         let motion = Motion::of(&config);
-        // The couple 12 M x̄/l³ along the beam does the work M θ, θ = ψ₂′ q₂
-        // (ψ₂ ∝ x̄ the pitch mode): its modal load is M ψ₂′ on q₂ alone.
-        let rotation = c.rotation.as_ref().and_then(|r| {
-            let t_r = motion.first_reaching(r.speed, c.time.end)?;
-            let slope = structure.landing.value(1, half_l) / half_l;
-            Some(RotationLoad {
-                load: r.moment * slope,
-                from: t_r,
-                to: t_r + r.duration.unwrap_or(f64::INFINITY),
-            })
-        });
+        let loads = AircraftLoads::new(c, &structure, &motion);
         let half = 0.5 * fb.length;
         let mode_integrals = (0..nf)
             .map(|m| (fl.integral(m, -half, half), fl.first_moment(m, -half, half)))
@@ -194,9 +152,7 @@ impl Model {
             landing_at_points,
             landing_points,
             landing_at_centre,
-            lift_at_touchdown,
-            lift_reference_speed,
-            rotation,
+            loads,
             mode_integrals,
             mid_pressure,
             config,
@@ -220,33 +176,39 @@ impl Model {
         self.structure.static_solution(x_contact)
     }
 
-    /// Wing lift's modal load on the landing beam's heave coordinate at
-    /// time `t` (N per unit width): ½ f m_l l g (V_X(t)/V_ref)², 0 without lift.
-    pub fn lift_load(&self, t: f64) -> f64 {
-        match self.lift_at_touchdown {
-            Some(l0) => {
-                let r = self.motion.velocity(t) / self.lift_reference_speed;
-                l0 * r * r
-            }
-            None => 0.0,
-        }
-    }
-
-    /// The rotation's modal load on the landing beam's pitch coordinate at
-    /// time `t` (N per unit width): M ψ₂′ over [t_R, t_R + duration), else 0.
-    pub fn rotation_load(&self, t: f64) -> f64 {
-        match self.rotation {
-            Some(RotationLoad { load, from, to }) if t >= from && t < to => load,
-            _ => 0.0,
-        }
-    }
-
     /// Floating-beam deflection W(X) = Φ(X) Q for modal coordinates `q`.
     pub fn floating_deflection(&self, q: &[f64], x: f64) -> f64 {
         q.iter()
             .enumerate()
-            .map(|(m, qm)| self.structure.floating.value(m, x) * qm)
+            .map(|(m, qm)| self.structure.floating_beam().value(m, x) * qm)
             .sum()
+    }
+}
+
+impl Coupled for Model {
+    fn config(&self) -> &Config {
+        &self.config
+    }
+    fn structure(&self) -> &Structure {
+        &self.structure
+    }
+    fn scheme(&self) -> &Scheme {
+        &self.scheme
+    }
+    fn motion(&self) -> &Motion {
+        &self.motion
+    }
+    fn hydrodynamics(&self) -> &dyn Hydrodynamics {
+        &self.water
+    }
+    fn fluid_damping(&self) -> &DMatrix<f64> {
+        &self.fluid_damping
+    }
+    fn system_inverse(&self) -> &DMatrix<f64> {
+        &self.system_inverse
+    }
+    fn aircraft_loads(&self) -> &AircraftLoads {
+        &self.loads
     }
 }
 

@@ -12,13 +12,15 @@
 
 use crate::config::{GearContact, InitialState};
 use crate::structure::gear::{solve_small, Gear, MAX_CONTACT_ITERATIONS};
+use crate::time::coupled::Coupled;
 use crate::time::model::Model;
 use crate::water::{Hydrodynamics, WaterState, WaterWork};
 use nalgebra::{DMatrix, DVector};
 
-/// The state of a run and its stepping.
-pub struct Stepper<'m> {
-    model: &'m Model,
+/// The state of a run and its stepping, of the 2-D [`Model`] unless said
+/// otherwise.
+pub struct Stepper<'m, M: Coupled = Model> {
+    model: &'m M,
     step: usize,
     x: DVector<f64>,
     xd: DVector<f64>,
@@ -116,12 +118,12 @@ impl GearState {
     }
 }
 
-impl<'m> Stepper<'m> {
+impl<'m, M: Coupled> Stepper<'m, M> {
     /// The state at t = 0 (eq. 14–16 with the initial accelerations of D2).
-    pub fn new(model: &'m Model) -> Stepper<'m> {
-        let st = &model.structure;
+    pub fn new(model: &'m M) -> Stepper<'m, M> {
+        let st = model.structure();
         let (nl, nf, n) = (st.n_landing(), st.n_floating(), st.dim());
-        let water: &dyn Hydrodynamics = &model.water;
+        let water: &dyn Hydrodynamics = model.hydrodynamics();
         let units = st.gear.len();
         let mut sim = Stepper {
             model,
@@ -150,16 +152,18 @@ impl<'m> Stepper<'m> {
         // Landing beam moves rigidly down at V_Z0: w = q₁ f₁ with f₁ = 1/2;
         // its attitude θ, θ̇ is the pitch mode f₂ = √3 x̄/l: q₂ = θ l/√3.
         if nl > 0 {
-            sim.xd[0] = 2.0 * model.config.touchdown.vz;
-            let td = &model.config.touchdown;
-            let to_pitch = model.config.landing_beam.length / 3f64.sqrt();
+            sim.xd[0] = 2.0 * model.config().touchdown.vz;
+            let td = &model.config().touchdown;
+            let to_pitch = model.config().landing_beam.length / 3f64.sqrt();
             sim.x[1] = td.pitch * to_pitch;
             sim.xd[1] = td.pitch_rate * to_pitch;
         }
-        if model.config.touchdown.settled {
+        if model.config().touchdown.settled {
             // At rest in the static equilibrium with the aircraft at X_0: the
             // residual below, hence ẍ(0), is round-off.
-            sim.x = model.static_solution(model.motion.position(0.0));
+            sim.x = model
+                .structure()
+                .static_solution(model.motion().position(0.0));
         }
         sim.initial_accelerations(nl);
         sim.complete_state();
@@ -168,10 +172,10 @@ impl<'m> Stepper<'m> {
 
     fn initial_accelerations(&mut self, nl: usize) {
         let m = self.model;
-        let st = &m.structure;
+        let st = m.structure();
         let n = st.dim();
         let nf = n - nl;
-        let x0c = m.motion.position(0.0);
+        let x0c = m.motion().position(0.0);
         for u in 0..st.gear.len() {
             st.gear_row(u, x0c, &mut self.gear.rows[u]);
         }
@@ -183,7 +187,7 @@ impl<'m> Stepper<'m> {
         r.rows_mut(0, nl).copy_from(&st.constant_load_landing);
         r.rows_mut(nl, nf).copy_from(&st.constant_load_floating);
         r[0] += m.lift_load(0.0);
-        if m.rotation.is_some() {
+        if m.has_rotation() {
             r[1] += m.rotation_load(0.0);
         }
         for i in 0..n {
@@ -200,8 +204,8 @@ impl<'m> Stepper<'m> {
             }
         }
         let mut mass = DMatrix::from_diagonal(&st.mass);
-        let consistent = m.config.time.initial_state == InitialState::Consistent;
-        let water: &dyn Hydrodynamics = &m.water;
+        let consistent = m.config().time.initial_state == InitialState::Consistent;
+        let water: &dyn Hydrodynamics = m.hydrodynamics();
         if consistent {
             // Added mass M_a = C_d S_2 of the instantaneous water response.
             let added = water.added_mass();
@@ -258,13 +262,13 @@ impl<'m> Stepper<'m> {
     }
 
     /// The model it steps.
-    pub fn model(&self) -> &'m Model {
+    pub fn model(&self) -> &'m M {
         self.model
     }
 
     /// Time of the current state (s).
     pub fn time(&self) -> f64 {
-        self.step as f64 * self.model.scheme.dt
+        self.step as f64 * self.model.scheme().dt
     }
 
     /// Advance one step. On a non-finite state (or a gear contact set that
@@ -272,12 +276,12 @@ impl<'m> Stepper<'m> {
     /// returned.
     pub fn advance(&mut self) -> Result<(), String> {
         let m = self.model;
-        let st = &m.structure;
-        let nm = &m.scheme;
+        let st = m.structure();
+        let nm = m.scheme();
         let (nl, n) = (st.n_landing(), st.dim());
         let nf = n - nl;
         let t = (self.step + 1) as f64 * nm.dt;
-        let xc = m.motion.position(t);
+        let xc = m.motion().position(t);
         self.prev_x.copy_from(&self.x);
         self.prev_xd.copy_from(&self.xd);
         self.prev_xdd.copy_from(&self.xdd);
@@ -288,7 +292,7 @@ impl<'m> Stepper<'m> {
         }
 
         // The water's history h(t) and its load C_d h_S on the modes.
-        let water: &dyn Hydrodynamics = &m.water;
+        let water: &dyn Hydrodynamics = m.hydrodynamics();
         water.history(&self.water, &self.xd.as_slice()[nl..], t, &mut self.work);
         water.history_load(&mut self.work, &mut self.cdh);
 
@@ -302,16 +306,16 @@ impl<'m> Stepper<'m> {
         for i in 0..nl {
             self.rhs_base[i] += st.constant_load_landing[i];
         }
-        if m.lift_at_touchdown.is_some() {
+        if m.has_lift() {
             self.rhs_base[0] += m.lift_load(t);
         }
-        if m.rotation.is_some() {
+        if m.has_rotation() {
             self.rhs_base[1] += m.rotation_load(t);
         }
         for i in 0..nf {
             let mut acc = st.constant_load_floating[i] - self.cdh[i];
             for j in 0..nf {
-                acc += m.fluid_damping[(i, j)] * self.u[nl + j];
+                acc += m.fluid_damping()[(i, j)] * self.u[nl + j];
             }
             self.rhs_base[nl + i] += acc;
         }
@@ -323,7 +327,7 @@ impl<'m> Stepper<'m> {
         for (u, unit) in st.gear.units.iter().enumerate() {
             let g = &self.gear.rows[u];
             self.gear.coef[u] = unit.spring * unit.precompression + unit.damper * g.dot(&self.u);
-            self.gear.z[u].gemv(1.0, &m.system_inverse, g, 0.0);
+            self.gear.z[u].gemv(1.0, m.system_inverse(), g, 0.0);
         }
         // The contact set: attached units always act; unilateral ones start
         // from the previous step's set and flip until consistent.
@@ -406,7 +410,7 @@ impl<'m> Stepper<'m> {
     /// a spring–damper gear does not model. Units with neither spring nor
     /// damper carry nothing and are not checked.
     pub fn bottomed(&self) -> Option<String> {
-        let gear = &self.model.structure.gear;
+        let gear = &self.model.structure().gear;
         gear.units.iter().enumerate().find_map(|(u, unit)| {
             let compression = -self.gear.ext[u];
             let carries = unit.spring != 0.0 || unit.damper != 0.0;
@@ -424,13 +428,13 @@ impl<'m> Stepper<'m> {
     /// step's already), and under generalized-α the equation residual.
     fn complete_state(&mut self) {
         let m = self.model;
-        let st = &m.structure;
-        let t = self.step as f64 * m.scheme.dt;
+        let st = m.structure();
+        let t = self.step as f64 * m.scheme().dt;
         self.gear.measure(&st.gear, &self.x, &self.xd);
         for u in 0..st.gear.len() {
             self.gear.ext_acc[u] = self.gear.rows[u].dot(&self.xdd);
         }
-        if m.scheme.weighs_old() {
+        if m.scheme().weighs_old() {
             self.structural_residual(t);
         }
     }
@@ -440,8 +444,8 @@ impl<'m> Stepper<'m> {
     /// (Sherman–Morrison for one unit).
     fn solve_with_contact_set(&mut self) {
         let m = self.model;
-        let gear = &m.structure.gear;
-        let a9 = m.scheme.a9;
+        let gear = &m.structure().gear;
+        let a9 = m.scheme().a9;
         let gs = &mut self.gear;
         self.rhs.copy_from(&self.rhs_base);
         gs.set.clear();
@@ -451,7 +455,7 @@ impl<'m> Stepper<'m> {
                 self.rhs.axpy(gs.coef[u], &gs.rows[u], 1.0);
             }
         }
-        self.y.gemv(1.0, &m.system_inverse, &self.rhs, 0.0);
+        self.y.gemv(1.0, m.system_inverse(), &self.rhs, 0.0);
         self.x_new.copy_from(&self.y);
         let k = gs.set.len();
         if k == 0 {
@@ -485,8 +489,8 @@ impl<'m> Stepper<'m> {
     /// (r C Q̇₀) is in h.
     fn add_old_terms(&mut self, t0: f64) {
         let m = self.model;
-        let st = &m.structure;
-        let r = m.scheme.r;
+        let st = m.structure();
+        let r = m.scheme().r;
         let nl = st.n_landing();
         for i in 0..st.dim() {
             self.rhs_base[i] -= r * st.stiffness[i] * self.x[i];
@@ -494,10 +498,10 @@ impl<'m> Stepper<'m> {
         for i in 0..nl {
             self.rhs_base[i] += r * st.constant_load_landing[i];
         }
-        if m.lift_at_touchdown.is_some() {
+        if m.has_lift() {
             self.rhs_base[0] += r * m.lift_load(t0);
         }
-        if m.rotation.is_some() {
+        if m.has_rotation() {
             self.rhs_base[1] += r * m.rotation_load(t0);
         }
         for (i, &cd) in self.cd_old.iter().enumerate() {
@@ -516,9 +520,9 @@ impl<'m> Stepper<'m> {
     /// the water's −C_d Φ̇_S.
     fn structural_residual(&mut self, t: f64) {
         let m = self.model;
-        let st = &m.structure;
+        let st = m.structure();
         let nl = st.n_landing();
-        let water: &dyn Hydrodynamics = &m.water;
+        let water: &dyn Hydrodynamics = m.hydrodynamics();
         water.load(&self.water, t, &mut self.cd_old);
         for i in 0..st.dim() {
             self.resid[i] = st.mass[i] * self.xdd[i] + st.stiffness[i] * self.x[i];
@@ -527,7 +531,7 @@ impl<'m> Stepper<'m> {
             self.resid[i] -= st.constant_load_landing[i];
         }
         self.resid[0] -= m.lift_load(t);
-        if m.rotation.is_some() {
+        if m.has_rotation() {
             self.resid[1] -= m.rotation_load(t);
         }
         for (i, &cd) in self.cd_old.iter().enumerate() {
@@ -542,7 +546,7 @@ impl<'m> Stepper<'m> {
     }
 
     fn name_coordinate(&self, what: &str, k: usize) -> String {
-        let nl = self.model.structure.n_landing();
+        let nl = self.model.structure().n_landing();
         if k < nl {
             format!("landing-beam modal {what} q[{k}] is not finite")
         } else {
@@ -557,8 +561,8 @@ impl<'m> Stepper<'m> {
     /// an identity of the scheme's updates for any (α_m, α_f, β, γ) with
     /// γ = ½ − α_m + α_f. Zero for Newmark's (¼, ½): R = 0 at every step.
     pub fn scheme_energy_change(&self) -> f64 {
-        let sc = &self.model.scheme;
-        let mass = &self.model.structure.mass;
+        let sc = self.model.scheme();
+        let mass = &self.model.structure().mass;
         let (mut work, mut inertia) = (0.0, 0.0);
         for i in 0..self.x.len() {
             let dx = self.x[i] - self.prev_x[i];

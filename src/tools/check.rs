@@ -296,7 +296,7 @@ pub fn warnings(c: &Config) -> Vec<Warning> {
         ("landing", &structure.landing, "landing_beam.modes", ""),
         (
             "floating",
-            &structure.floating,
+            structure.floating_beam(),
             "floating_beam.modes",
             " (dry: the water's added mass lowers them)",
         ),

@@ -1,7 +1,7 @@
 //! `landing-fsi check` of a plate configuration: the plate, the length
-//! over which a load spreads on it, and its dry modes (issue 26). A plate
-//! floats on 3-D water, which is not in this build yet: the report says
-//! so, and `run` refuses.
+//! over which a load spreads on it, its dry modes, and its water's grid
+//! (issue 26). A plate's run writes its headline history; its 3-D
+//! archive is still to come, and the report says so.
 
 use crate::config::{Config, FloatingPlate};
 use crate::structure::plate_modes::{PlateModes, RIGID_MODES};
@@ -29,8 +29,44 @@ pub struct PlateCheckReport {
     pub floating_dry_frequencies: Vec<f64>,
     /// The trial product `[i, j]` that carries most of each mode.
     pub floating_dry_shapes: Vec<[usize; 2]>,
+    /// The water's grid of square panels.
+    pub grid: GridReport,
+    /// Each gear unit's place on the deck (none without an aircraft).
+    pub gear: Vec<UnitPlace>,
+    /// Whether the aircraft rolls (it has a roll inertia).
+    pub rolls: bool,
     /// What `run` says of the configuration.
     pub run: String,
+}
+
+/// Where a gear unit meets the deck.
+#[derive(Debug, Clone, Serialize)]
+pub struct UnitPlace {
+    pub name: String,
+    /// Along the fuselage from its centre (m).
+    pub position: f64,
+    /// Y on the deck: touchdown.y + lateral (m).
+    pub y: f64,
+    /// The tyres' contact rectangle, length × width (m); None: a point.
+    pub footprint: Option<[f64; 2]>,
+}
+
+/// The plate's water as the run lays it out.
+#[derive(Debug, Clone, Serialize)]
+pub struct GridReport {
+    /// Side of the square panels (m), and whether it differs from the
+    /// default.
+    pub panel_size: f64,
+    pub panel_size_given: bool,
+    /// Panels along X and Y, and under the plate.
+    pub panels_x: usize,
+    pub panels_y: usize,
+    pub plate_panels: usize,
+    /// Free surface beyond the ends and the sides (m, whole panels).
+    pub margin_x: f64,
+    pub margin_y: f64,
+    /// "fast" or "dense".
+    pub operator: String,
 }
 
 impl PlateCheckReport {
@@ -61,9 +97,45 @@ impl PlateCheckReport {
                     [i, j]
                 })
                 .collect(),
-            run: "refused: a plate floats on 3-D water, which is not in this build yet (issue 26)"
-                .into(),
+            grid: grid_report(c),
+            gear: c
+                .gear
+                .units()
+                .into_iter()
+                .map(|u| UnitPlace {
+                    y: c.touchdown.y + u.lateral,
+                    position: u.position,
+                    footprint: u.footprint.map(|f| [f.length, f.width]),
+                    name: u.name,
+                })
+                .collect(),
+            rolls: c.has_aircraft() && c.landing_beam.roll_inertia.is_some(),
+            run: "runs with --no-archive and --history FILE (the plate's headline history; its 3-D archive is still to come)".into(),
         }
+    }
+}
+
+fn grid_report(c: &Config) -> GridReport {
+    let fp = c.floating_plate.as_ref().expect("a plate");
+    let h = c.water.panel_size.expect("resolved");
+    let (nx, ny) = crate::config::plate_rules::grid_counts(c).expect("a resolved grid");
+    let (px, py) = (
+        (fp.length / h).round() as usize,
+        (fp.breadth / h).round() as usize,
+    );
+    GridReport {
+        panel_size: h,
+        panel_size_given: Some(h)
+            != crate::config::plate_rules::default_panel_size(fp.length, fp.breadth),
+        panels_x: nx,
+        panels_y: ny,
+        plate_panels: px * py,
+        margin_x: 0.5 * (nx - px) as f64 * h,
+        margin_y: 0.5 * (ny - py) as f64 * h,
+        operator: match c.water.operator {
+            Some(crate::config::WaterOperator::Dense) => "dense".into(),
+            _ => "fast".into(),
+        },
     }
 }
 
@@ -93,6 +165,48 @@ impl fmt::Display for PlateCheckReport {
             self.length / self.characteristic_length,
             self.breadth / self.characteristic_length
         )?;
+        let g = &self.grid;
+        writeln!(
+            f,
+            "water           deep, on {} × {} = {} square panels of {} m ({}; the plate {} of them), {} m of free surface beyond each end and {} m beyond each side (water.margin; default the breadth), {} operator",
+            g.panels_x,
+            g.panels_y,
+            g.panels_x * g.panels_y,
+            g.panel_size,
+            if g.panel_size_given {
+                "water.panel_size"
+            } else {
+                "the default: the largest side at most a tenth of the plate's shorter side that divides both"
+            },
+            g.plate_panels,
+            g.margin_x,
+            g.margin_y,
+            g.operator
+        )?;
+        for u in &self.gear {
+            writeln!(
+                f,
+                "gear unit       {:?} at x̄ = {} m on the fuselage, on the deck at Y = {} m, {}",
+                u.name,
+                u.position,
+                u.y,
+                match u.footprint {
+                    Some([l, w]) => format!("its load spread over {l} m × {w} m"),
+                    None => "a point load".into(),
+                }
+            )?;
+        }
+        if !self.gear.is_empty() {
+            writeln!(
+                f,
+                "aircraft        {}",
+                if self.rolls {
+                    "rolls (landing_beam.roll_inertia): its units' lateral offsets couple it"
+                } else {
+                    "does not roll (no landing_beam.roll_inertia)"
+                }
+            )?;
+        }
         let n = self.floating_dry_frequencies.len();
         writeln!(
             f,

@@ -50,7 +50,7 @@ pub fn forced_heave(
     let structure = crate::structure::modal::Structure::new(&c);
     let nm = crate::time::scheme::Scheme::from_config(&c.time);
     let mesh = Mesh::from_config(&c);
-    let water = LineWater::new(mesh, &structure.floating, &c, nm)?;
+    let water = LineWater::new(mesh, structure.floating_beam(), &c, nm)?;
     let mesh = &water.mesh;
     let nf = mesh.free_per_side;
     let beam_end = mesh.elements[nf - 1].end[0];

@@ -351,6 +351,6 @@ pub fn rewrite_edited(
 pub fn static_deflection(model: &Model, x_contact: f64, x: f64) -> f64 {
     let q = model.static_solution(x_contact);
     let nl = model.structure.n_landing();
-    let fl = &model.structure.floating;
+    let fl = model.structure.floating_beam();
     (0..fl.len()).map(|m| fl.value(m, x) * q[nl + m]).sum()
 }

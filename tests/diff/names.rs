@@ -20,6 +20,8 @@ fn diff_names_the_gear_unit_of_a_per_unit_value() {
                 stiffness: 0.5 * g.stiffness,
                 damping: 0.5 * g.damping,
                 free_length: g.free_length,
+                lateral: 0.0,
+                footprint: None,
             },
             GearUnit {
                 name: "nose".into(),
@@ -27,6 +29,8 @@ fn diff_names_the_gear_unit_of_a_per_unit_value() {
                 stiffness: 0.5 * g.stiffness,
                 damping: nose_damping,
                 free_length: g.free_length,
+                lateral: 0.0,
+                footprint: None,
             },
         ])
     };

@@ -28,6 +28,7 @@ use crate::water::plane::impulsive::footprint_potential;
 use crate::water::plane::single_layer::{DenseSingleLayer, FastScratch, FastSingleLayer};
 use crate::water::{Hydrodynamics, WaterState, WaterWork};
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// Relative residual of every free-surface solve of the fast operator.
 pub const SOLVE_TOLERANCE: f64 = 1e-13;
@@ -66,6 +67,7 @@ pub struct PlaneWater {
     gravity: f64,
     /// C = M⁻¹ G̃ (N × M_f).
     c: DMatrix<f64>,
+    cd_density: f64,
     /// C_d = ρ h² Φ_Pᵀ (M_f × N_P).
     cd: DMatrix<f64>,
     /// Φ̇_S = A Q̈ at the consistent start (N_P × M_f).
@@ -167,6 +169,7 @@ impl PlaneWater {
             scheme,
             gravity,
             c: DMatrix::zeros(n, modes),
+            cd_density: density,
             cd,
             added_mass_map,
             modes,
@@ -176,24 +179,31 @@ impl PlaneWater {
             water.added_mass_map = added;
             return Ok(water);
         }
-        for (m, shape) in shapes.iter().enumerate() {
-            let phi = footprint_potential(&water.fast, &water.wetted, shape)
-                .map_err(|r| format!("the impulsive solve did not converge (residual {r:e})"))?;
+        // One impulsive solve and one solve of M a mode, each independent
+        // of the others: in parallel over the modes (each solve's numbers
+        // do not depend on the thread that does it).
+        let columns: Vec<(Vec<f64>, Vec<f64>)> = shapes
+            .par_iter()
+            .map(|shape| -> Result<(Vec<f64>, Vec<f64>), String> {
+                let phi = footprint_potential(&water.fast, &water.wetted, shape).map_err(|r| {
+                    format!("the impulsive solve did not converge (residual {r:e})")
+                })?;
+                // C = M⁻¹ G̃, G̃ = S (Φ on the footprint).
+                let mut work = water.plane_work();
+                let mut col = vec![0.0; n];
+                for ((f, &w), v) in work.full.iter_mut().zip(&water.wetted).zip(shape) {
+                    *f = if w { *v } else { 0.0 };
+                }
+                water.fast.apply(&work.full, &mut work.b, &mut work.fft);
+                let b = std::mem::take(&mut work.b);
+                water.solve_m(&b, &mut col, &mut work)?;
+                Ok((phi, col))
+            })
+            .collect::<Result<_, _>>()?;
+        for (m, (phi, col)) in columns.iter().enumerate() {
             for (k, &i) in water.footprint.iter().enumerate() {
                 water.added_mass_map[(k, m)] = phi[i];
             }
-        }
-        // C = M⁻¹ G̃, G̃ = S (Φ on the footprint): one solve a mode.
-        let mut work = water.plane_work();
-        let mut col = vec![0.0; n];
-        for (m, shape) in shapes.iter().enumerate() {
-            for ((f, &w), v) in work.full.iter_mut().zip(&water.wetted).zip(shape) {
-                *f = if w { *v } else { 0.0 };
-            }
-            water.fast.apply(&work.full, &mut work.b, &mut work.fft);
-            let b = std::mem::take(&mut work.b);
-            water.solve_m(&b, &mut col, &mut work)?;
-            work.b = b;
             for (i, v) in col.iter().enumerate() {
                 water.c[(i, m)] = *v;
             }
@@ -204,6 +214,21 @@ impl PlaneWater {
     /// The grid.
     pub fn grid(&self) -> &PlaneGrid {
         &self.grid
+    }
+
+    /// Whether each panel lies under the plate (in panel order).
+    pub fn wetted(&self) -> &[bool] {
+        &self.wetted
+    }
+
+    /// The panels under the plate, in panel order.
+    pub fn footprint(&self) -> &[usize] {
+        &self.footprint
+    }
+
+    /// Water density ρ (kg/m³).
+    pub fn density(&self) -> f64 {
+        self.cd_density
     }
 
     fn plane_work(&self) -> PlaneWork {

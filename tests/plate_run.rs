@@ -1,0 +1,320 @@
+//! The landing beam over a floating plate on 3-D water, stepped (issue 26,
+//! docs/validation.md §26): hydrostatics of the settled start against
+//! closed forms and the infinite plate's patch integral, the energy
+//! balance, the dense and the fast water in one run, the gear's place
+//! across the deck, and the command line.
+
+mod common;
+
+use common::{bin, temp_path};
+use landing_fsi::observe::plate::{PlateHistory, PlateSimulation};
+use landing_fsi::structure::plate_static::patch_centre_deflection;
+use landing_fsi::time::plate_model::PlateModel;
+use landing_fsi::Config;
+use serde_json::{json, Value};
+use std::sync::atomic::AtomicBool;
+
+const RHO: f64 = 1000.0;
+const G: f64 = 9.81;
+
+/// A 20 m × 10 m plate (draft 0.5 m) under a 4 m landing beam of 400 kg
+/// on one undamped unit, parked at X = 0 on the centreline and settled,
+/// on 1 m panels with 4 m of free surface around, 8 × 4 plate functions.
+fn case() -> Value {
+    json!({
+        "gravity": G,
+        "landing_beam": { "length": 4.0, "bending_stiffness": 1.0e8, "mass_per_length": 100.0, "modes": 4 },
+        "floating_plate": { "length": 20.0, "breadth": 10.0, "thickness": 1.0, "draft": 0.5,
+                            "bending_stiffness": 2.0e7, "poisson_ratio": 0.3, "mass_per_area": 500.0,
+                            "modes": { "x": 8, "y": 4 } },
+        "gear": [{ "name": "main", "position": 0.0, "stiffness": 1.0e6, "damping": 0.0, "free_length": 1.0 }],
+        "touchdown": { "x": 0.0, "z": 1.5, "vx": 0.0, "vz": 0.0, "ax": 0.0, "settled": true },
+        "water": { "density": RHO, "panel_size": 1.0, "margin": 4.0 },
+        "time": { "step": 0.01, "end": 0.5 }
+    })
+}
+
+fn config(v: &Value) -> Config {
+    Config::from_json(&v.to_string()).expect("a valid plate case")
+}
+
+/// Every step of a run of `v`.
+fn run(v: &Value) -> (PlateModel, PlateHistory) {
+    let model = PlateModel::new(&config(v)).expect("model");
+    let mut h = PlateHistory::default();
+    PlateSimulation::new(&model)
+        .run(&mut h, &AtomicBool::new(false))
+        .expect("run");
+    (model, h)
+}
+
+/// (c) A rigid plate (D = 10¹⁴ N m) under the settled aircraft's weight P
+/// sinks and tilts as a rigid body on ρg, −W = P/(ρgA) + P X₀ x/(ρg I_y) +
+/// P Y₀ y/(ρg I_x), with the unit at (X₀, Y₀) = (3, 2) m (touchdown.y
+/// 1 m and the unit's lateral 1 m). The elastic modes' share is of order
+/// P/(D k⁴ A) ≈ 1e-12 of it; asserted 1e-6 at the centre and two
+/// corners, at t = 0 and after 50 steps (calm water: the settled state
+/// is an equilibrium of the coupled step).
+#[test]
+fn a_rigid_plate_sinks_and_tilts_under_the_weight_as_on_rho_g() {
+    let mut v = case();
+    v["floating_plate"]["bending_stiffness"] = json!(1.0e14);
+    v["touchdown"]["x"] = json!(3.0);
+    v["touchdown"]["y"] = json!(1.0);
+    v["gear"][0]["lateral"] = json!(1.0);
+    let (model, h) = run(&v);
+    let p = 100.0 * 4.0 * G;
+    let (l, b) = (20.0, 10.0);
+    let k = RHO * G;
+    let want = |x: f64, y: f64| {
+        -(p / (k * l * b)
+            + p * 3.0 * x / (k * b * l.powi(3) / 12.0)
+            + p * 2.0 * y / (k * l * b.powi(3) / 12.0))
+    };
+    let nl = model.structure.n_landing();
+    let sim = PlateSimulation::new(&model);
+    let q0 = sim.stepper().modal().as_slice()[nl..].to_vec();
+    for (x, y) in [(0.0, 0.0), (10.0, 5.0), (-10.0, 5.0)] {
+        let got = model.deflection(&q0, x, y);
+        println!("W({x}, {y}) = {got:e}, rigid {:e}", want(x, y));
+        assert!(
+            (got / want(x, y) - 1.0).abs() < 1e-6,
+            "W({x}, {y}) = {got:e} vs {:e}",
+            want(x, y)
+        );
+    }
+    let first = h.steps.first().unwrap();
+    let last = h.steps.last().unwrap();
+    assert_eq!(h.steps.len(), 51);
+    assert!(
+        (last.w_mid / first.w_mid - 1.0).abs() < 1e-9,
+        "the settled state moved: W(0,0) {} → {}",
+        first.w_mid,
+        last.w_mid
+    );
+    // The unit carries the weight, the water the same in hydrostatics.
+    assert!((first.fi() / -p - 1.0).abs() < 1e-9, "F_i {}", first.fi());
+    assert!(
+        (first.heave_parts.1 / p - 1.0).abs() < 1e-6,
+        "hydrostatic heave {} vs {p}",
+        first.heave_parts.1
+    );
+}
+
+/// (c) A footprint ℓ × ℓ at the centre of a plate 16ℓ square deflects as
+/// the infinite plate's patch integral (src/structure/plate_static.rs),
+/// settled, through the whole model (gear row averaged over the
+/// footprint, the settled start, the water at rest). 20 functions a
+/// side: 0.7 % under the integral in the structure's own test; asserted
+/// 2 % (the issue's bound), at t = 0 and after 20 steps.
+#[test]
+fn a_footprint_on_a_large_plate_deflects_as_on_the_infinite_plate() {
+    let (d, m) = (4.0e8, 250.0);
+    let k = 1025.0 * G;
+    let ell = (d / k).powf(0.25);
+    let side = 16.0 * ell;
+    let weight = 2.0e5;
+    let v = json!({
+        "gravity": G,
+        "landing_beam": { "length": 1.0, "bending_stiffness": 1.0e10, "mass_per_length": weight / G, "modes": 2 },
+        "floating_plate": { "length": side, "breadth": side, "thickness": 1.0, "draft": m / 1025.0,
+                            "bending_stiffness": d, "poisson_ratio": 0.3, "mass_per_area": m,
+                            "modes": 20 },
+        "gear": [{ "name": "main", "position": 0.0, "stiffness": 1.0e9, "damping": 0.0, "free_length": 1.0,
+                   "footprint": { "length": ell, "width": ell } }],
+        "touchdown": { "x": 0.0, "z": 1.5, "vx": 0.0, "vz": 0.0, "ax": 0.0, "settled": true },
+        "water": { "density": 1025.0, "panel_size": side / 16.0, "margin": 2.0 * side / 16.0 },
+        "time": { "step": 0.05, "end": 1.0 }
+    });
+    let (_, h) = run(&v);
+    let want = -patch_centre_deflection(weight, ell, ell, d, k);
+    let (w0, w1) = (h.steps[0].w_mid, h.steps.last().unwrap().w_mid);
+    println!("ℓ × ℓ footprint: plate {w0:e} (after 20 steps {w1:e}), infinite plate {want:e}");
+    assert!((w0 / want - 1.0).abs() < 0.02, "{w0:e} vs {want:e}");
+    assert!((w1 / w0 - 1.0).abs() < 1e-9, "{w1:e} vs {w0:e}");
+}
+
+/// (e) The energy balance closes: the aircraft dropped from rest onto an
+/// elastic plate (not settled) on an undamped unit, off the centre, for
+/// 50 steps. The plane water's discrete energy is exact under Newmark's
+/// average acceleration (S symmetric, the footprint's load the transpose
+/// of its velocity), so the residual is round-off: asserted below 1e-9 of
+/// the peak gravity work, while the water takes up a visible share.
+#[test]
+fn the_energy_balance_closes_to_round_off() {
+    let mut v = case();
+    v["touchdown"]["settled"] = json!(false);
+    v["touchdown"]["x"] = json!(2.5);
+    v["touchdown"]["y"] = json!(1.0);
+    let (_, h) = run(&v);
+    let grav = h
+        .steps
+        .iter()
+        .map(|s| s.energy.gravity.abs())
+        .fold(0.0, f64::max);
+    let res = h
+        .steps
+        .iter()
+        .map(|s| s.energy.residual.abs())
+        .fold(0.0, f64::max);
+    let water = h
+        .steps
+        .iter()
+        .map(|s| s.energy.water_kinetic + s.energy.free_surface)
+        .fold(0.0, f64::max);
+    println!("residual {res:e}, peak gravity work {grav:e}, peak water energy {water:e}");
+    assert!(res < 1e-9 * grav, "residual {res:e} vs {grav:e}");
+    assert!(water > 1e-3 * grav, "the water takes part: {water:e}");
+}
+
+/// (f) The dense reference water and the fast one, in the same run of the
+/// model (a rolling, braking aircraft dropped on the plate): W at the
+/// centre, the gear force and the deck under the unit agree to 1e-9 of
+/// their peaks (the CG solves' tolerance is 1e-13).
+#[test]
+fn dense_and_fast_water_give_the_same_run() {
+    let mut v = case();
+    v["touchdown"] = json!({ "x": -4.0, "y": -1.0, "z": 1.5, "vx": 6.0, "vz": -0.3, "ax": -2.0 });
+    let mut runs = Vec::new();
+    for op in ["dense", "fast"] {
+        v["water"]["operator"] = json!(op);
+        runs.push(run(&v).1);
+    }
+    type Pick = fn(&landing_fsi::observe::plate::PlateObservation) -> f64;
+    let fields: [(&str, Pick); 3] = [
+        ("w_mid", |o| o.w_mid),
+        ("fi", |o| o.fi()),
+        ("deck w", |o| o.deck[0].w),
+    ];
+    for (name, pick) in fields {
+        let a: Vec<f64> = runs[0].steps.iter().map(pick).collect();
+        let b: Vec<f64> = runs[1].steps.iter().map(pick).collect();
+        let peak = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let diff = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        println!("{name}: dense − fast {diff:e} of peak {peak:e}");
+        assert!(
+            peak > 0.0 && diff <= 1e-9 * peak,
+            "{name}: {diff:e} vs {peak:e}"
+        );
+    }
+}
+
+/// Two units across the fuselage at ±2 m on an aircraft that rolls: the
+/// settled parked state is level (no roll), each unit carries half the
+/// weight, and the deck under them sinks alike; moved 1 m across the deck
+/// (touchdown.y), the plate rolls toward the load (W larger on that side).
+#[test]
+fn units_across_the_fuselage_share_the_weight_and_roll_the_plate() {
+    let mut v = case();
+    v["landing_beam"]["roll_inertia"] = json!(500.0);
+    v["gear"] = json!([
+        { "name": "left", "position": 0.0, "lateral": 2.0, "stiffness": 1.0e6, "damping": 0.0, "free_length": 1.0 },
+        { "name": "right", "position": 0.0, "lateral": -2.0, "stiffness": 1.0e6, "damping": 0.0, "free_length": 1.0 }
+    ]);
+    let (model, h) = run(&v);
+    assert!(model.structure.rolls());
+    let s = &h.steps[0];
+    let half = -0.5 * 100.0 * 4.0 * G;
+    for u in 0..2 {
+        assert!(
+            (s.gear.force[u] / half - 1.0).abs() < 1e-9,
+            "unit {u}: {}",
+            s.gear.force[u]
+        );
+    }
+    assert!(s.roll.abs() < 1e-12, "roll {}", s.roll);
+    assert!((s.deck[0].w - s.deck[1].w).abs() < 1e-12 * s.deck[0].w.abs());
+    v["touchdown"]["y"] = json!(1.0);
+    let (_, h) = run(&v);
+    let s = &h.steps[0];
+    println!("deck under the units {:e}, {:e}", s.deck[0].w, s.deck[1].w);
+    assert!(s.deck[0].w < s.deck[1].w, "the +Y side sinks more");
+    assert!(s.roll_parts.1 > 0.0);
+}
+
+/// The command line runs a plate into its headline history, the same
+/// bytes with one thread or two; refuses the archive, which is the next
+/// issue's; a plate's 2-D-only fields and a unit off the deck are refused
+/// by name.
+#[test]
+fn run_writes_a_plate_history_that_does_not_depend_on_threads() {
+    let path = temp_path("plate_run", "plate_case.json");
+    std::fs::write(&path, case().to_string()).unwrap();
+    let mut texts = Vec::new();
+    for threads in ["1", "2"] {
+        let csv = temp_path("plate_run", &format!("plate_{threads}.csv"));
+        let out = bin()
+            .args([
+                "run",
+                "--quiet",
+                "--no-archive",
+                "--force",
+                "--threads",
+                threads,
+            ])
+            .arg(&path)
+            .arg("--history")
+            .arg(&csv)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        texts.push(std::fs::read_to_string(&csv).unwrap());
+    }
+    assert_eq!(texts[0], texts[1]);
+    let lines: Vec<&str> = texts[0].lines().collect();
+    assert_eq!(lines.len(), 52);
+    assert!(lines[0].starts_with("t,x_contact,floating_w_mid_over_d,"));
+    let out = bin().args(["run", "--quiet"]).arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--no-archive"), "{err}");
+}
+
+#[test]
+fn a_plates_rules_name_the_field() {
+    let refused = |v: &Value, words: &str| {
+        let e = Config::from_json(&v.to_string())
+            .and_then(landing_fsi::plan::resolve)
+            .expect_err("refused");
+        assert!(e.to_string().contains(words), "want {words}, got {e}");
+    };
+    let mut v = case();
+    v["gear"][0]["lateral"] = json!(5.5);
+    refused(&v, "gear[0].lateral = 5.5: puts the unit's contact");
+    let mut v = case();
+    v["water"]["panel_size"] = json!(0.3);
+    refused(
+        &v,
+        "water.panel_size = 0.3: must divide floating_plate.length = 20 m",
+    );
+    let mut v = case();
+    v["gear"][0]["footprint"] = json!({ "length": 0.5, "width": -1.0 });
+    refused(&v, "gear[0].footprint.width = -1");
+    let mut v = case();
+    v["landing_beam"]["roll_inertia"] = json!(0.0);
+    refused(&v, "landing_beam.roll_inertia = 0");
+    let mut v = case();
+    v["water"]["margin"] = json!(40.0);
+    v["water"]["operator"] = json!("dense");
+    refused(&v, "water.operator = \"dense\": factors the grid's");
+    // A beam cannot hold a plate's fields.
+    let mut paper: Value =
+        serde_json::from_str(landing_fsi::config::PAPER_7_2).expect("the paper's case");
+    paper["touchdown"]["y"] = json!(0.5);
+    refused(&paper, "touchdown.y = 0.5: belongs to a floating_plate");
+    // The default grid: a tenth of the shorter side that divides both.
+    let c = landing_fsi::plan::resolve(config(&{
+        let mut v = case();
+        v["water"] = json!({ "density": RHO });
+        v
+    }))
+    .unwrap();
+    assert_eq!(c.water.panel_size, Some(1.0));
+}
