@@ -1,13 +1,17 @@
 //! The plate's water (src/water/plane/): one time step of the dense and
 //! the fast operator side by side on growing grids, and the fast one alone
 //! where the dense matrix would not fit; the FFT product of S against the
-//! dense product. `cargo bench --bench plate [-- REPEATS]`.
+//! dense product; and the whole 3-D wide-body model
+//! (examples/airport-widebody-3d.json): its setup and its first steps.
+//! `cargo bench --bench plate [-- REPEATS]`.
 //!
 //! The grid holds a plate of a quarter of its panels (a centred rectangle)
 //! with three shapes; the step is `history` + `history_load` + `advance`
 //! with a prescribed modal velocity, Newmark (¼, ½), Δt = 0.05 s, panels
 //! of 1 m.
 
+use landing_fsi::observe::plate::{PlateHistory, PlateSimulation};
+use landing_fsi::time::plate_model::PlateModel;
 use landing_fsi::time::scheme::Scheme;
 use landing_fsi::water::plane::grid::PlaneGrid;
 use landing_fsi::water::plane::single_layer::{DenseSingleLayer, FastSingleLayer};
@@ -131,4 +135,38 @@ fn main() {
             d / f
         );
     }
+    wide_body(repeats);
+}
+
+/// The 3-D wide-body landing: PlateModel::new (the plate's 240 modes, the
+/// water's impulsive and C columns on 8064 panels) and the first 300 steps
+/// (touchdown at t = 0: the water is busy from the first step).
+fn wide_body(repeats: usize) {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/airport-widebody-3d.json"
+    );
+    let mut c = landing_fsi::Config::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    c.time.end = 3.0;
+    let (mut setup, mut step) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..repeats.min(2) {
+        let t = Instant::now();
+        let model = PlateModel::new(&c).expect("the wide-body plate model");
+        setup = setup.min(t.elapsed().as_secs_f64());
+        let mut sim = PlateSimulation::new(&model);
+        let t = Instant::now();
+        let mut h = PlateHistory::default();
+        sim.run(&mut h, &std::sync::atomic::AtomicBool::new(false))
+            .expect("run");
+        step = step.min(t.elapsed().as_secs_f64() / model.steps() as f64);
+    }
+    println!(
+        "\nthe 3-D wide-body model (examples/airport-widebody-3d.json, 8064 panels, 240 plate modes), best of {}:",
+        repeats.min(2)
+    );
+    println!(
+        "  setup {setup:.2} s, a step {:.1} ms over the first 300 (2500 steps: {:.1} min)",
+        1e3 * step,
+        2500.0 * step / 60.0
+    );
 }

@@ -177,4 +177,64 @@ fn stepping_does_not_allocate() {
         allocations, 0,
         "allocations in 200 steps with three unilateral units, generalized-α"
     );
+    // The plate on 3-D water (issue 26 (g)): two unilateral units across a
+    // rolling aircraft dropped onto the deck, rolling and braking, one with
+    // a footprint; both plane operators, both schemes.
+    for (op, scheme) in [
+        ("fast", "newmark"),
+        ("dense", "newmark"),
+        ("fast", "generalized-alpha"),
+    ] {
+        let v = serde_json::json!({
+            "gravity": 9.81,
+            "landing_beam": { "length": 4.0, "bending_stiffness": 1.0e8, "mass_per_length": 100.0,
+                              "modes": 4, "roll_inertia": 500.0 },
+            "floating_plate": { "length": 20.0, "breadth": 10.0, "thickness": 1.0, "draft": 0.5,
+                                "bending_stiffness": 2.0e7, "poisson_ratio": 0.3, "mass_per_area": 500.0,
+                                "modes": { "x": 8, "y": 4 } },
+            "gear": [
+                { "name": "left", "position": 0.0, "lateral": 1.5, "stiffness": 1.0e6, "damping": 2.0e3,
+                  "free_length": 1.0, "footprint": { "length": 0.6, "width": 0.4 } },
+                { "name": "right", "position": 0.0, "lateral": -1.5, "stiffness": 1.0e6, "damping": 2.0e3,
+                  "free_length": 1.0 }
+            ],
+            "gear_contact": "unilateral",
+            "touchdown": { "x": -4.0, "y": 0.5, "z": 1.52, "vx": 5.0, "vz": -0.5, "ax": -1.0 },
+            "water": { "density": 1000.0, "panel_size": 1.0, "margin": 4.0, "operator": op },
+            "time": { "step": 0.005, "end": 1.5, "scheme": scheme }
+        });
+        let c = Config::from_json(&v.to_string()).expect("the plate case");
+        assert_eq!(
+            plate_allocations_in_window(&c),
+            0,
+            "allocations in 200 steps of the plate, {op}, {scheme}"
+        );
+    }
+}
+
+/// Counts allocations over steps 50–250 of a plate's run of `c`.
+fn plate_allocations_in_window(c: &Config) -> usize {
+    use landing_fsi::observe::plate::{plate_scales, PlateFrame, PlateObserver, PlateSimulation};
+    use landing_fsi::time::plate_model::PlateModel;
+    struct PlateWindow(f64);
+    impl PlateObserver for PlateWindow {
+        fn observe(&mut self, frame: &PlateFrame<'_>) -> anyhow::Result<()> {
+            match frame.obs.step {
+                50 => COUNTING.store(true, Ordering::SeqCst),
+                250 => COUNTING.store(false, Ordering::SeqCst),
+                _ => {}
+            }
+            let c = &frame.model.config;
+            self.0 += frame.obs.headline(plate_scales(c), 10.0, c.gravity)[8];
+            Ok(())
+        }
+    }
+    ALLOCATIONS.store(0, Ordering::SeqCst);
+    let model = PlateModel::new(c).expect("plate model");
+    let mut sim = PlateSimulation::new(&model);
+    let mut window = PlateWindow(0.0);
+    sim.run(&mut window, &AtomicBool::new(false)).expect("run");
+    assert!(window.0.is_finite());
+    assert_eq!(sim.step_number(), 300);
+    ALLOCATIONS.load(Ordering::SeqCst)
 }

@@ -118,7 +118,12 @@ impl Fft {
 /// sequences of length n needs at least 2n − 1 points; the smallest
 /// 5-smooth number (2^a 3^b 5^c) from there, where rustfft is fastest.
 pub fn fft_size(n: usize) -> usize {
-    let mut m = (2 * n).saturating_sub(1).max(2);
+    smooth_size((2 * n).saturating_sub(1))
+}
+
+/// The smallest 5-smooth number (2^a 3^b 5^c) at least `n` (and at least 2).
+pub fn smooth_size(n: usize) -> usize {
+    let mut m = n.max(2);
     loop {
         let mut r = m;
         for p in [2, 3, 5] {

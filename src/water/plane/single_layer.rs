@@ -7,7 +7,7 @@
 //! asinh form has no cancellation, and u asinh(v/|u|) → 0 as u → 0). At a
 //! panel's own centre it is 4h asinh 1 = 4h ln(1 + √2).
 
-use crate::numerics::toeplitz::{fft_size, Complex, Fft};
+use crate::numerics::toeplitz::{smooth_size, Complex, Fft};
 use crate::water::plane::grid::PlaneGrid;
 use std::f64::consts::PI;
 
@@ -121,7 +121,8 @@ impl FastSingleLayer {
     /// S on `grid`.
     pub fn new(grid: &PlaneGrid) -> FastSingleLayer {
         let (nx, ny) = (grid.nx, grid.ny);
-        let (mx, my) = (fft_size(2 * nx - 1), fft_size(2 * ny - 1));
+        // Every offset −(n − 1)…n − 1 once: 2n − 1 points a direction.
+        let (mx, my) = (smooth_size(2 * nx - 1), smooth_size(2 * ny - 1));
         let t = offset_table(grid);
         let mut c = vec![Complex::new(0.0, 0.0); mx * my];
         for p in 0..mx {
