@@ -16,7 +16,7 @@ pub(crate) mod rules;
 mod waves;
 
 pub use motion::{Phase, Rotation, Start, Until};
-pub use plate::{FloatingPlate, FunctionCounts, PlateModeCount, MAX_FUNCTIONS};
+pub use plate::{FloatingPlate, FunctionCounts, Margin, MarginXY, PlateModeCount, MAX_FUNCTIONS};
 pub use waves::{
     Heading, SeaSpectrum, Waves, DEFAULT_COMPONENTS, DEFAULT_GAMMA, DEFAULT_RAMP_PERIODS,
     DEFAULT_SEED,
@@ -557,64 +557,6 @@ pub struct Water {
     /// plate's breadth each way.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub margin: Option<Margin>,
-}
-
-/// Free surface beyond a plate's edges (m): the same all round, or along
-/// X (beyond each end) and along Y (beyond each side). Read from a number
-/// or an object only (not an array, which serde would take for the pair).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum Margin {
-    /// Beyond every edge.
-    Uniform(f64),
-    /// Beyond the ends and beyond the sides.
-    PerDirection(MarginXY),
-}
-
-/// A margin along X and along Y.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MarginXY {
-    /// Beyond each end (m).
-    pub x: f64,
-    /// Beyond each side (m).
-    pub y: f64,
-}
-
-impl<'de> Deserialize<'de> for Margin {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> serde::de::Visitor<'de> for V {
-            type Value = Margin;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a length, or an object {\"x\": length, \"y\": length}")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Margin, E> {
-                Ok(Margin::Uniform(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Margin, E> {
-                Ok(Margin::Uniform(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Margin, E> {
-                Ok(Margin::Uniform(v as f64))
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Margin, A::Error> {
-                MarginXY::deserialize(serde::de::value::MapAccessDeserializer::new(map))
-                    .map(Margin::PerDirection)
-            }
-        }
-        d.deserialize_any(V)
-    }
-}
-
-impl Margin {
-    /// (beyond each end, beyond each side) (m).
-    pub fn xy(&self) -> (f64, f64) {
-        match *self {
-            Margin::Uniform(m) => (m, m),
-            Margin::PerDirection(MarginXY { x, y }) => (x, y),
-        }
-    }
 }
 
 /// The absorbing zone (D12): over the outer `length` of each free surface

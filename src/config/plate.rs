@@ -1,11 +1,11 @@
 //! The platform as a plate (issue 26): a rectangular Kirchhoff plate with
-//! free edges in place of the floating beam, and its fields.
-//! Its rules are in [`crate::config::rules`], its dry modes
-//! [`crate::structure::plate_modes`]'s; the 3-D water it
-//! floats on is not in this build yet, so a plate configuration is checked
-//! (`landing-fsi check` lists its dry modes) but not run.
+//! free edges in place of the floating beam, its fields, and its water's
+//! margin. Its rules are in [`crate::config::plate_rules`], its dry modes
+//! [`crate::structure::plate_modes`]'s, its run
+//! [`crate::time::plate_model`]'s.
 
 use serde::{Deserialize, Serialize};
+use std::fmt;
 
 /// The floating plate, centred on X = Y = 0, its length along X (the
 /// aircraft's direction of travel) and its breadth along Y.
@@ -83,5 +83,63 @@ impl FloatingPlate {
     /// spreads.
     pub fn characteristic_length(&self, density: f64, gravity: f64) -> f64 {
         (self.bending_stiffness / (density * gravity)).powf(0.25)
+    }
+}
+
+/// Free surface beyond a plate's edges (m): the same all round, or along
+/// X (beyond each end) and along Y (beyond each side). Read from a number
+/// or an object only (not an array, which serde would take for the pair).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Margin {
+    /// Beyond every edge.
+    Uniform(f64),
+    /// Beyond the ends and beyond the sides.
+    PerDirection(MarginXY),
+}
+
+/// A margin along X and along Y.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarginXY {
+    /// Beyond each end (m).
+    pub x: f64,
+    /// Beyond each side (m).
+    pub y: f64,
+}
+
+impl<'de> Deserialize<'de> for Margin {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Margin;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a length, or an object {\"x\": length, \"y\": length}")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Margin, E> {
+                Ok(Margin::Uniform(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Margin, E> {
+                Ok(Margin::Uniform(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Margin, E> {
+                Ok(Margin::Uniform(v as f64))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Margin, A::Error> {
+                MarginXY::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(Margin::PerDirection)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Margin {
+    /// (beyond each end, beyond each side) (m).
+    pub fn xy(&self) -> (f64, f64) {
+        match *self {
+            Margin::Uniform(m) => (m, m),
+            Margin::PerDirection(MarginXY { x, y }) => (x, y),
+        }
     }
 }

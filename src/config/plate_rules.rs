@@ -88,15 +88,15 @@ pub(crate) fn plate_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
                 h,
                 format!("must exceed floating_plate.draft = {d} m (the bed lies below the plate's bottom)"),
             );
-        } else if c.has_aircraft() {
+        } else {
             p.push(
                 "water.depth",
                 h,
-                "is not in this build yet under a floating_plate that carries an aircraft (the bed's image in the 3-D water is still to come): leave it out for deep water".into(),
+                "is not in this build yet under a floating_plate (the bed's image in the 3-D water is still to come): leave it out for deep water".into(),
             );
         }
     }
-    if c.has_aircraft() && c.waves.is_some() {
+    if c.waves.is_some() {
         p.push(
             "waves",
             "",

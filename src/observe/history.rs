@@ -54,6 +54,19 @@ pub fn headline_of(o: &Observation, s: Scales, d: &DesignBasis) -> [f64; HISTORY
     ]
 }
 
+/// One headline row as CSV: t from the step number to Δt's precision, the
+/// other values in shortest round-trip form.
+pub fn csv_row(step: usize, dt: f64, row: &[f64; HISTORY_LEN]) -> String {
+    let mut line = time_text(step as u64, dt);
+    line.reserve(200);
+    for v in &row[1..] {
+        line.push(',');
+        // Display of f64 is the shortest string that reads back exactly.
+        line.push_str(&v.to_string());
+    }
+    line
+}
+
 /// Writes the headline history as CSV: t from the step number to Δt's
 /// precision, the other floats in shortest round-trip form.
 pub struct CsvHistory<W: Write> {
@@ -79,15 +92,11 @@ impl<W: Write + Send> Observer for CsvHistory<W> {
             writeln!(self.out, "{}", HISTORY_COLUMNS.join(","))?;
             self.started = true;
         }
-        let row = headline(frame);
-        let mut line = time_text(frame.obs.step as u64, self.dt);
-        line.reserve(200);
-        for v in &row[1..] {
-            line.push(',');
-            // Display of f64 is the shortest string that reads back exactly.
-            line.push_str(&v.to_string());
-        }
-        writeln!(self.out, "{line}")?;
+        writeln!(
+            self.out,
+            "{}",
+            csv_row(frame.obs.step, self.dt, &headline(frame))
+        )?;
         Ok(())
     }
     fn finish(&mut self, _end: &RunEnd) -> anyhow::Result<()> {

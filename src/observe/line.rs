@@ -233,23 +233,7 @@ impl LineObservation {
         if step > 0 {
             carry_work(sim, &obs.energy, &mut e);
         }
-        e.total = e.kinetic
-            + e.strain
-            + e.gear_spring
-            + e.gravity
-            + e.hydrostatic
-            + e.water_kinetic
-            + e.free_surface;
-        e.residual = e.total - self.energy0 + e.damper_dissipated + e.numerical_dissipated
-            - e.contact_work
-            - e.gear_switching
-            - e.lift_work;
-        if let Some(z) = e.zone_absorbed {
-            e.residual += z;
-        }
-        if let Some(w) = e.incident_work {
-            e.residual -= w;
-        }
+        e.close(self.energy0);
         obs.energy = e;
     }
 }

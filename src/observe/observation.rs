@@ -91,6 +91,32 @@ pub struct Energy {
     pub residual: f64,
 }
 
+impl Energy {
+    /// The stored total and the balance's residual against the initial
+    /// state's total `energy0` (J), with every work term (a zone's and the
+    /// incident waves' where present).
+    pub(crate) fn close(&mut self, energy0: f64) {
+        let e = self;
+        e.total = e.kinetic
+            + e.strain
+            + e.gear_spring
+            + e.gravity
+            + e.hydrostatic
+            + e.water_kinetic
+            + e.free_surface;
+        e.residual = e.total - energy0 + e.damper_dissipated + e.numerical_dissipated
+            - e.contact_work
+            - e.gear_switching
+            - e.lift_work;
+        if let Some(z) = e.zone_absorbed {
+            e.residual += z;
+        }
+        if let Some(w) = e.incident_work {
+            e.residual -= w;
+        }
+    }
+}
+
 /// Every gear unit's state at one step (one entry per unit, in the
 /// configuration's order; D7 signs: forces negative in compression).
 #[derive(Debug, Clone, Default)]

@@ -8,15 +8,15 @@
 
 use crate::observe::frame::RunEnd;
 use crate::observe::gear::observe_gear;
-use crate::observe::history::{HISTORY_COLUMNS, HISTORY_LEN};
+use crate::observe::history::{csv_row, HISTORY_COLUMNS, HISTORY_LEN};
 use crate::observe::observation::{ContactEvent, Energy, GearObservation, Scales};
-use crate::observe::times::time_text;
+use crate::observe::run::{step_loop, Stepping};
 use crate::observe::work::{carry_work, stored_structure_energy};
 use crate::time::plate_model::PlateModel;
 use crate::time::stepper::Stepper;
 use crate::water::WaterState;
 use std::io::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 /// The deck under one gear unit (at its contact point).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -198,33 +198,8 @@ impl<'m> PlateSimulation<'m> {
         observer: &mut dyn PlateObserver,
         stop: &AtomicBool,
     ) -> anyhow::Result<RunEnd> {
-        let model = self.stepper.model();
-        let total = model.steps();
-        if self.step_number() == 0 {
-            observer.observe(&self.frame())?;
-        }
-        let end = loop {
-            let step = self.step_number();
-            if step >= total {
-                break RunEnd::Completed { steps: step };
-            }
-            if stop.load(Ordering::Relaxed) {
-                break RunEnd::Interrupted { steps: step };
-            }
-            if let Err(cause) = self.advance() {
-                break RunEnd::Diverged {
-                    step: step + 1,
-                    cause,
-                };
-            }
-            if let Some(cause) = self.stepper.bottomed() {
-                break RunEnd::Diverged {
-                    step: step + 1,
-                    cause,
-                };
-            }
-            observer.observe(&self.frame())?;
-        };
+        let total = self.stepper.model().steps();
+        let end = step_loop(self, total, stop, |sim| observer.observe(&sim.frame()))?;
         observer.finish(&end)?;
         Ok(end)
     }
@@ -336,18 +311,20 @@ impl<'m> PlateSimulation<'m> {
             let prev = o.energy;
             carry_work(sim, &prev, &mut e);
         }
-        e.total = e.kinetic
-            + e.strain
-            + e.gear_spring
-            + e.gravity
-            + e.hydrostatic
-            + e.water_kinetic
-            + e.free_surface;
-        e.residual = e.total - self.energy0 + e.damper_dissipated + e.numerical_dissipated
-            - e.contact_work
-            - e.gear_switching
-            - e.lift_work;
+        e.close(self.energy0);
         o.energy = e;
+    }
+}
+
+impl Stepping for PlateSimulation<'_> {
+    fn step_number(&self) -> usize {
+        self.stepper.step_number()
+    }
+    fn advance(&mut self) -> Result<(), String> {
+        PlateSimulation::advance(self)
+    }
+    fn bottomed(&self) -> Option<String> {
+        self.stepper.bottomed()
     }
 }
 
@@ -379,12 +356,7 @@ impl<W: Write + Send> PlateObserver for PlateCsvHistory<W> {
         let c = &frame.model.config;
         let breadth = c.floating_plate.as_ref().expect("a plate").breadth;
         let row = frame.obs.headline(plate_scales(c), breadth, c.gravity);
-        let mut line = time_text(frame.obs.step as u64, self.dt);
-        for v in &row[1..] {
-            line.push(',');
-            line.push_str(&v.to_string());
-        }
-        writeln!(self.out, "{line}")?;
+        writeln!(self.out, "{}", csv_row(frame.obs.step, self.dt, &row))?;
         Ok(())
     }
     fn finish(&mut self, _end: &RunEnd) -> anyhow::Result<()> {

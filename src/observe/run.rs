@@ -115,37 +115,78 @@ impl<'m> Simulation<'m> {
         stop: &AtomicBool,
     ) -> anyhow::Result<RunEnd> {
         let total = self.stepper.model().steps();
-        if self.step_number() == 0 {
-            observer.observe(&self.frame())?;
-        }
-        let end = loop {
-            let step = self.step_number();
-            if step >= total {
-                break RunEnd::Completed { steps: step };
-            }
-            if stop.load(Ordering::Relaxed) {
-                break RunEnd::Interrupted { steps: step };
-            }
-            if let Err(cause) = self.advance() {
-                break RunEnd::Diverged {
-                    step: step + 1,
-                    cause,
-                };
-            }
-            // A bottomed unit ends the run at the step it bottoms (issue 29):
-            // that step is not shown, as a diverged one is not.
-            if let Some(cause) = self.stepper.bottomed() {
-                break RunEnd::Diverged {
-                    step: step + 1,
-                    cause,
-                };
-            }
-            observer.observe(&self.frame())?;
-            if self.climbed_out() {
-                break RunEnd::Completed { steps: step + 1 };
-            }
-        };
+        let end = step_loop(self, total, stop, |sim| observer.observe(&sim.frame()))?;
         observer.finish(&end)?;
         Ok(end)
     }
+}
+
+/// A run the loop below can drive: the 2-D [`Simulation`] and the plate's.
+pub(crate) trait Stepping {
+    /// Current step number.
+    fn step_number(&self) -> usize;
+    /// Advance one step and observe it; the cause if it cannot be taken.
+    fn advance(&mut self) -> Result<(), String>;
+    /// Why the state just solved cannot go on, if a gear unit bottomed.
+    fn bottomed(&self) -> Option<String>;
+    /// Whether a take-off has climbed out (the run ends there).
+    fn climbed_out(&self) -> bool {
+        false
+    }
+}
+
+impl Stepping for Simulation<'_> {
+    fn step_number(&self) -> usize {
+        self.stepper.step_number()
+    }
+    fn advance(&mut self) -> Result<(), String> {
+        Simulation::advance(self)
+    }
+    fn bottomed(&self) -> Option<String> {
+        self.stepper.bottomed()
+    }
+    fn climbed_out(&self) -> bool {
+        Simulation::climbed_out(self)
+    }
+}
+
+/// Step `sim` to step `total` (or until `stop` is set, a step fails or a
+/// unit bottoms, or it climbs out), calling `observe` on the initial state
+/// (at step 0) and after every step taken; how it ended.
+pub(crate) fn step_loop<S: Stepping>(
+    sim: &mut S,
+    total: usize,
+    stop: &AtomicBool,
+    mut observe: impl FnMut(&S) -> anyhow::Result<()>,
+) -> anyhow::Result<RunEnd> {
+    if sim.step_number() == 0 {
+        observe(sim)?;
+    }
+    Ok(loop {
+        let step = sim.step_number();
+        if step >= total {
+            break RunEnd::Completed { steps: step };
+        }
+        if stop.load(Ordering::Relaxed) {
+            break RunEnd::Interrupted { steps: step };
+        }
+        if let Err(cause) = sim.advance() {
+            break RunEnd::Diverged {
+                step: step + 1,
+                cause,
+            };
+        }
+        // A bottomed unit ends the run at the step it bottoms (issue 29):
+        // that step is not shown, as a diverged one is not.
+        if let Some(cause) = sim.bottomed() {
+            break RunEnd::Diverged {
+                step: step + 1,
+                cause,
+            };
+        }
+        observe(sim)?;
+        if sim.climbed_out() {
+            break RunEnd::Completed { steps: step + 1 };
+        }
+    })
 }

@@ -51,12 +51,7 @@ impl Structure {
         }
         let lb = &c.landing_beam;
         let fb = &c.floating_beam;
-        let landing = BeamModes::new(
-            lb.length,
-            lb.bending_stiffness,
-            lb.mass_per_length,
-            lb.modes,
-        );
+        let landing = landing_modes(c);
         let floating = BeamModes::new(
             fb.length,
             fb.bending_stiffness,
@@ -107,22 +102,8 @@ impl Structure {
     fn on_plate(c: &Config) -> Structure {
         let lb = &c.landing_beam;
         let fp = c.floating_plate.as_ref().expect("a plate");
-        let landing = BeamModes::new(
-            lb.length,
-            lb.bending_stiffness,
-            lb.mass_per_length,
-            lb.modes,
-        );
-        let (cx, cy) = fp.counts();
-        let plate = PlateModes::new(
-            fp.length,
-            fp.breadth,
-            fp.bending_stiffness,
-            fp.poisson_ratio,
-            fp.mass_per_area,
-            cx,
-            cy,
-        );
+        let landing = landing_modes(c);
+        let plate = PlateModes::of(fp);
         let roll = lb.roll_inertia.filter(|_| c.has_aircraft());
         let nb = lb.modes;
         let nl = nb + usize::from(roll.is_some());
@@ -271,4 +252,15 @@ impl Structure {
         f.sort_by(f64::total_cmp);
         f
     }
+}
+
+/// The landing beam's dry modes ψ.
+fn landing_modes(c: &Config) -> BeamModes {
+    let lb = &c.landing_beam;
+    BeamModes::new(
+        lb.length,
+        lb.bending_stiffness,
+        lb.mass_per_length,
+        lb.modes,
+    )
 }

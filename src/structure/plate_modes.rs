@@ -162,6 +162,20 @@ impl PlateModes {
         }
     }
 
+    /// The modes of a configured plate, with its counts of functions.
+    pub fn of(fp: &crate::config::FloatingPlate) -> Self {
+        let (nx, ny) = fp.counts();
+        PlateModes::new(
+            fp.length,
+            fp.breadth,
+            fp.bending_stiffness,
+            fp.poisson_ratio,
+            fp.mass_per_area,
+            nx,
+            ny,
+        )
+    }
+
     /// Number of modes.
     pub fn len(&self) -> usize {
         self.shapes.len()

@@ -74,15 +74,7 @@ impl PlateCheckReport {
     pub fn new(c: &Config) -> PlateCheckReport {
         let fp: &FloatingPlate = c.floating_plate.as_ref().expect("a plate configuration");
         let (nx, ny) = fp.counts();
-        let modes = PlateModes::new(
-            fp.length,
-            fp.breadth,
-            fp.bending_stiffness,
-            fp.poisson_ratio,
-            fp.mass_per_area,
-            nx,
-            ny,
-        );
+        let modes = PlateModes::of(fp);
         PlateCheckReport {
             platform: "plate",
             length: fp.length,

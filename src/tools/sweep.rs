@@ -455,7 +455,7 @@ fn resolve(doc: &Value) -> anyhow::Result<(Config, String)> {
         .and_then(crate::plan::resolve)
         .map_err(|e| anyhow!("{e}"))?;
     if config.is_plate() {
-        bail!("floating_plate: a plate floats on 3-D water, which is not in this build yet (issue 26); sweeps run floating beams");
+        bail!("floating_plate: sweeps run floating beams (their archives); a plate runs one case at a time, `landing-fsi run CONFIG --no-archive --history FILE`");
     }
     let hash = sha256_hex(&serde_json::to_vec_pretty(&config)?);
     Ok((config, hash))
