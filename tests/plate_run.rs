@@ -318,3 +318,78 @@ fn a_plates_rules_name_the_field() {
     .unwrap();
     assert_eq!(c.water.panel_size, Some(1.0));
 }
+
+/// (b) The 2-D limit: a plate ten times broader than long (4 m × 40 m,
+/// ν = 0) under a line load across its whole breadth (ten units side by
+/// side, each a footprint 4 m wide and 0.25 m long, under one landing
+/// beam dropped at 0.5 m/s onto attached, undamped gear) against the 2-D
+/// model of the same landing per metre of breadth (waterline geometry,
+/// 0.25 m elements along X and 8 m of free surface each side, as the 3-D
+/// grid's panels and margin along X; 2 m of free surface beyond the
+/// plate's sides). W at the plate's centre over 1 s (100 steps) agrees to
+/// 1.8 % of its peak (12 × 8 functions; 12 × 16: 1.7 %; margins of 1 m
+/// across: 1.6 %): the 3-D water's ends, 5 L away, and the two grids'
+/// different truncations. Asserted: the 2 %.
+#[test]
+fn a_line_load_across_a_broad_plate_deflects_its_middle_as_the_2d_model() {
+    let (l, b, units) = (4.0, 40.0, 10);
+    let (rho, g, d) = (1000.0, 9.81, 0.1);
+    let (ml, k, fl) = (50.0, 2.0e5, 0.5);
+    let two = json!({
+        "gravity": g,
+        "landing_beam": { "length": 1.0, "bending_stiffness": 1.0e6, "mass_per_length": ml, "modes": 4 },
+        "floating_beam": { "length": l, "thickness": 0.2, "draft": d, "bending_stiffness": 2.0e4,
+                           "mass_per_length": rho * d, "modes": 12 },
+        "gear": { "stiffness": k, "damping": 0.0, "free_length": fl },
+        "touchdown": { "x": 0.6, "z": 0.1 + fl, "vx": 0.0, "vz": -0.5, "ax": 0.0 },
+        "water": { "density": rho, "interface_elements": 16, "free_surface_elements_per_side": 32,
+                   "wetted_surface": "waterline", "free_surface_element_length": 0.25 },
+        "time": { "step": 0.01, "end": 1.0 }
+    });
+    let width = b / units as f64;
+    let gear: Vec<Value> = (0..units)
+        .map(|u| {
+            json!({ "name": format!("u{u}"), "position": 0.0,
+                    "lateral": -0.5 * b + width * (u as f64 + 0.5),
+                    "stiffness": k * b / units as f64, "damping": 0.0, "free_length": fl,
+                    "footprint": { "length": 0.25, "width": width } })
+        })
+        .collect();
+    let three = json!({
+        "gravity": g,
+        "landing_beam": { "length": 1.0, "bending_stiffness": 1.0e6 * b, "mass_per_length": ml * b, "modes": 4 },
+        "floating_plate": { "length": l, "breadth": b, "thickness": 0.2, "draft": d,
+                            "bending_stiffness": 2.0e4, "poisson_ratio": 0.0, "mass_per_area": rho * d,
+                            "modes": { "x": 12, "y": 8 } },
+        "gear": gear,
+        "touchdown": { "x": 0.6, "z": 0.1 + fl, "vx": 0.0, "vz": -0.5, "ax": 0.0 },
+        "water": { "density": rho, "panel_size": 0.25, "margin": { "x": 8.0, "y": 2.0 } },
+        "time": { "step": 0.01, "end": 1.0 }
+    });
+    let model = landing_fsi::Model::new(&config(&two)).expect("2-D model");
+    let mut h2 = landing_fsi::observe::History::default();
+    landing_fsi::Simulation::new(&model)
+        .run(&mut h2, &AtomicBool::new(false))
+        .expect("2-D run");
+    let w2: Vec<f64> = h2
+        .series("floating_w_mid_over_d")
+        .iter()
+        .map(|w| w * d)
+        .collect();
+    let (_, h3) = run(&three);
+    let w3: Vec<f64> = h3.steps.iter().map(|s| s.w_mid).collect();
+    assert_eq!(w2.len(), w3.len());
+    let peak = w2.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+    let diff = w2
+        .iter()
+        .zip(&w3)
+        .fold(0.0f64, |m, (a, c)| m.max((a - c).abs()));
+    println!(
+        "W(0, 0): 2-D {:e} m, 3-D {:e} m at 1 s; largest difference {diff:e} m, {:.4} of the 2-D peak {peak:e} m",
+        w2.last().unwrap(),
+        w3.last().unwrap(),
+        diff / peak
+    );
+    assert!(peak > 0.01 * d, "the deck moves: {peak:e}");
+    assert!(diff < 0.02 * peak, "{diff:e} vs peak {peak:e}");
+}
