@@ -393,3 +393,57 @@ fn a_line_load_across_a_broad_plate_deflects_its_middle_as_the_2d_model() {
     assert!(peak > 0.01 * d, "the deck moves: {peak:e}");
     assert!(diff < 0.02 * peak, "{diff:e} vs peak {peak:e}");
 }
+
+/// Ctrl-C (SIGINT) during a plate's run ends it at the current step: exit
+/// 130, the history whole up to that step, and the message says so.
+#[test]
+fn interrupting_a_plate_run_leaves_a_complete_history() {
+    let mut v = case();
+    v["time"]["end"] = json!(2000.0);
+    let cfg = temp_path("plate_run", "long_plate.json");
+    std::fs::write(&cfg, v.to_string()).unwrap();
+    let csv = temp_path("plate_run", "long_plate.csv");
+    let _ = std::fs::remove_file(&csv);
+    let child = bin()
+        .args(["run", "--no-archive", "-q", "--force"])
+        .arg(&cfg)
+        .arg("--history")
+        .arg(&csv)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&csv).map(|m| m.len()).unwrap_or(0) < 20_000 {
+        assert!(start.elapsed().as_secs() < 120, "run did not start");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(status.success());
+    let out = child.wait_with_output().expect("wait");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert!(
+        rows.len() > 10 && rows.len() < 200_000,
+        "{} rows",
+        rows.len()
+    );
+    let last = rows.len() - 1;
+    let t = rows[last].split(',').next().unwrap();
+    assert!(
+        err.contains(&format!(
+            "interrupted at step {last} (t = {t} s): the history holds every step done"
+        )),
+        "{err}"
+    );
+    for (k, r) in rows.iter().enumerate() {
+        let v: Vec<f64> = r.split(',').map(|x| x.parse().expect("float")).collect();
+        assert_eq!(v.len(), 10);
+        assert!((v[0] - k as f64 * 0.01).abs() < 1e-9);
+    }
+}
