@@ -341,8 +341,12 @@ fn schema_properties_are_exactly_the_struct_fields() {
         ] {
             assert!(in_struct.contains(p), "resolved config lacks {p}");
         }
-        // `$schema` and `description` are serialised only when present.
+        // `$schema` and `description` are serialised only when present,
+        // and neither the paper nor the car holds a plate's landing fields.
         let mut expected = in_schema.clone();
+        for p in PLATE_LANDING_ONLY {
+            expected.remove(p);
+        }
         for p in [
             "$schema",
             "description",
@@ -378,12 +382,6 @@ fn schema_properties_are_exactly_the_struct_fields() {
             "floating_plate.modes",
             "floating_plate.modes.x",
             "floating_plate.modes.y",
-            "landing_beam.roll_inertia",
-            "touchdown.y",
-            "water.panel_size",
-            "water.margin",
-            "water.margin.x",
-            "water.margin.y",
             "waves",
             "waves.kind",
             "waves.amplitude",

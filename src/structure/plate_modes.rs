@@ -307,13 +307,27 @@ impl PlateModes {
     /// The bending moments per length (N m/m) of a deflection
     /// `W = Σ q_n Φ_n` at (x, y): `M_x = −D(W_xx + ν W_yy)`,
     /// `M_y = −D(W_yy + ν W_xx)`, `M_xy = −D(1 − ν) W_xy`.
+    /// The beam functions' derivatives at x and y are evaluated once for
+    /// all modes (each step's deck under every unit), nothing allocated.
     pub fn moments(&self, q: &[f64], x: f64, y: f64, d: f64, nu: f64) -> [f64; 3] {
+        let (mut f, mut g) = ([[0.0; 4]; MAX_FUNCTIONS], [[0.0; 4]; MAX_FUNCTIONS]);
+        for (i, fi) in f[..self.fx.len()].iter_mut().enumerate() {
+            *fi = self.fx.derivatives(i, x);
+        }
+        for (j, gj) in g[..self.fy.len()].iter_mut().enumerate() {
+            *gj = self.fy.derivatives(j, y);
+        }
         let (mut wxx, mut wyy, mut wxy) = (0.0, 0.0, 0.0);
-        for (n, qn) in q.iter().enumerate() {
-            let s = self.derivatives(n, x, y);
-            wxx += qn * s.dxx;
-            wyy += qn * s.dyy;
-            wxy += qn * s.dxy;
+        for (shape, qn) in self.shapes.iter().zip(q) {
+            let (mut dxx, mut dyy, mut dxy) = (0.0, 0.0, 0.0);
+            for (&(i, j), c) in shape.terms.iter().zip(&shape.coefficients) {
+                dxx += c * f[i][2] * g[j][0];
+                dyy += c * f[i][0] * g[j][2];
+                dxy += c * f[i][1] * g[j][1];
+            }
+            wxx += qn * dxx;
+            wyy += qn * dyy;
+            wxy += qn * dxy;
         }
         [
             -d * (wxx + nu * wyy),

@@ -67,7 +67,7 @@ pub struct PlaneWater {
     gravity: f64,
     /// C = M⁻¹ G̃ (N × M_f).
     c: DMatrix<f64>,
-    cd_density: f64,
+    density: f64,
     /// C_d = ρ h² Φ_Pᵀ (M_f × N_P).
     cd: DMatrix<f64>,
     /// Φ̇_S = A Q̈ at the consistent start (N_P × M_f).
@@ -169,7 +169,7 @@ impl PlaneWater {
             scheme,
             gravity,
             c: DMatrix::zeros(n, modes),
-            cd_density: density,
+            density,
             cd,
             added_mass_map,
             modes,
@@ -228,7 +228,7 @@ impl PlaneWater {
 
     /// Water density ρ (kg/m³).
     pub fn density(&self) -> f64 {
-        self.cd_density
+        self.density
     }
 
     fn plane_work(&self) -> PlaneWork {
