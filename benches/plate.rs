@@ -15,7 +15,7 @@ use landing_fsi::time::plate_model::PlateModel;
 use landing_fsi::time::scheme::Scheme;
 use landing_fsi::water::plane::grid::PlaneGrid;
 use landing_fsi::water::plane::single_layer::{DenseSingleLayer, FastSingleLayer};
-use landing_fsi::water::plane::water::{PlaneOperator, PlaneWater};
+use landing_fsi::water::plane::water::{PlaneOperator, PlaneSea, PlaneWater};
 use landing_fsi::water::{Hydrodynamics, WaterState};
 use std::time::Instant;
 
@@ -39,8 +39,11 @@ fn water(n: usize, op: PlaneOperator) -> PlaneWater {
         grid,
         wetted,
         &shapes,
-        1025.0,
-        9.81,
+        PlaneSea {
+            density: 1025.0,
+            gravity: 9.81,
+            zone: None,
+        },
         Scheme::newmark(0.05, 0.25, 0.5),
         op,
     )

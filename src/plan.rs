@@ -97,6 +97,7 @@ fn resolve_plate_water(config: &mut Config) {
     w.margin
         .get_or_insert(crate::config::Margin::Uniform(breadth));
     w.operator.get_or_insert(WaterOperator::Fast);
+    resolve_zone(w, config.gravity);
 }
 
 /// The 2-D water's defaults: the free-surface element length L/N_S, the
@@ -110,8 +111,13 @@ fn resolve_beam_water(config: &mut Config) {
         .get_or_insert(fb.length / w.interface_elements as f64);
     let span = fb.length + 2.0 * w.free_surface_elements_per_side as f64 * free_len;
     w.log_kernel_length.get_or_insert(span);
+    resolve_zone(w, config.gravity);
+}
+
+/// The absorbing zone's defaults (2-D and 3-D alike): the strength from
+/// its length, the `both` form, the quadratic ramp.
+fn resolve_zone(w: &mut crate::config::Water, g: f64) {
     if let Some(z) = &mut w.absorbing_zone {
-        let g = config.gravity;
         z.strength
             .get_or_insert_with(|| crate::water::zone::default_strength(z.length, g));
         z.form.get_or_insert(ZoneForm::Both);
@@ -184,11 +190,7 @@ fn written_beam_water(config: &Config, c: &mut Config) {
             w.log_kernel_length = None;
         }
     }
-    if let Some(z) = &mut w.absorbing_zone {
-        if z.strength == Some(crate::water::zone::default_strength(z.length, c.gravity)) {
-            z.strength = None;
-        }
-    }
+    written_zone(w, c.gravity);
     let fast_applies = crate::water::fast::applicability(&Mesh::from_config(config)).is_ok();
     let default_operator = if fast_applies {
         WaterOperator::Fast
@@ -214,6 +216,16 @@ fn written_plate_water(c: &mut Config) {
     }
     if w.operator == Some(WaterOperator::Fast) {
         w.operator = None;
+    }
+    written_zone(w, c.gravity);
+}
+
+/// The zone's strength left out where it is its length's default.
+fn written_zone(w: &mut crate::config::Water, g: f64) {
+    if let Some(z) = &mut w.absorbing_zone {
+        if z.strength == Some(crate::water::zone::default_strength(z.length, g)) {
+            z.strength = None;
+        }
     }
 }
 

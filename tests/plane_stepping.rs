@@ -2,13 +2,35 @@
 //! (src/water/plane/water.rs, `Hydrodynamics`): the 3-D Cauchy–Poisson
 //! problem, energy, dense against fast (docs/validation.md §25).
 
+use landing_fsi::config::{AbsorbingZone, ZoneForm, ZoneRamp};
 use landing_fsi::time::scheme::Scheme;
 use landing_fsi::water::plane::grid::PlaneGrid;
-use landing_fsi::water::plane::water::{PlaneOperator, PlaneWater};
+use landing_fsi::water::plane::water::{PlaneOperator, PlaneSea, PlaneWater};
+use landing_fsi::water::plane::zone::PlaneZone;
+use landing_fsi::water::zone::default_strength;
 use landing_fsi::water::{Hydrodynamics, WaterState};
 use std::f64::consts::PI;
 
 const G: f64 = 9.81;
+
+/// A zone of `length` m with the defaults the configuration resolves.
+fn zone_of(length: f64) -> AbsorbingZone {
+    AbsorbingZone {
+        length,
+        strength: Some(default_strength(length, G)),
+        form: Some(ZoneForm::Both),
+        ramp: Some(ZoneRamp::Quadratic),
+    }
+}
+
+/// Deep water of `density` without a zone.
+fn sea(density: f64) -> PlaneSea {
+    PlaneSea {
+        density,
+        gravity: G,
+        zone: None,
+    }
+}
 
 /// Panel centres, η after each step, and the energy before and after each.
 type Hump = (Vec<(f64, f64)>, Vec<Vec<f64>>, Vec<f64>);
@@ -17,14 +39,24 @@ type Hump = (Vec<(f64, f64)>, Vec<Vec<f64>>, Vec<f64>);
 /// (Φ = 0, Φ̇ = −g η₀, Φ̈ = 0: the equation at t = 0), stepped `steps`
 /// times; returns the grid's centres and η = −Φ̇/g after each step.
 fn hump(n: usize, panel: f64, dt: f64, steps: usize, sigma: f64) -> Hump {
+    hump_in(n, panel, dt, steps, sigma, None)
+}
+
+/// [`hump`] with an absorbing zone of `zone` m (default strength, form
+/// and ramp) along the grid's four edges.
+fn hump_in(n: usize, panel: f64, dt: f64, steps: usize, sigma: f64, zone: Option<f64>) -> Hump {
     let grid = PlaneGrid::centred(n, n, panel);
     let centres = grid.centres();
+    let zone = zone.map(|length| PlaneZone::new(&grid, &zone_of(length)));
     let water = PlaneWater::new(
         grid,
         vec![false; n * n],
         &[],
-        1000.0,
-        G,
+        PlaneSea {
+            density: 1000.0,
+            gravity: G,
+            zone,
+        },
         Scheme::newmark(dt, 0.25, 0.5),
         PlaneOperator::Fast,
     )
@@ -111,6 +143,49 @@ fn a_hump_on_deep_water_spreads_as_cauchy_and_poisson_say() {
     }
 }
 
+/// The hump of [`a_hump_on_deep_water_spreads_as_cauchy_and_poisson_say`]
+/// on a grid of only ±6σ: without a zone the waves that reach its edge come
+/// back and the water near the hump's centre is wrong by 8–26 % of the
+/// hump's height A over t = 6…10 s (measured, where the closed form is
+/// below 0.05 % of A); with a 4 m zone (of a 12 m grid, its inner edge 2σ
+/// from the centre) within 1.6 % (measured 0.2–1.6 %), and the energy on
+/// the grid after 10 s is below 1e-3 of the start's (measured 1.3e-4;
+/// without the zone it is kept, the test above). Tolerances: 2.5 % of A
+/// with the zone, and the grid without it must be off by more than 5 %.
+#[test]
+fn a_zone_on_four_sides_lets_the_hump_leave_the_grid() {
+    let (sigma, panel, dt, a) = (1.0, 0.25, 0.02, 0.01);
+    let worst_after = |etas: &[Vec<f64>], centres: &[(f64, f64)]| {
+        let mut all = 0.0f64;
+        for step in (300..=500).step_by(50) {
+            let t = step as f64 * dt;
+            let worst = centres
+                .iter()
+                .zip(&etas[step - 1])
+                .filter(|((x, y), _)| x.hypot(*y) < 3.0 * sigma && y.abs() < 0.5 * panel + 1e-9)
+                .map(|((x, y), e)| (e - cauchy_poisson(a, sigma, x.hypot(*y), t)).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "  t = {t} s: worst |η − η_CP| within 3σ {:.2} % of A",
+                100.0 * worst / a
+            );
+            all = all.max(worst);
+        }
+        all
+    };
+    println!("no zone:");
+    let (centres, etas, _) = hump_in(48, panel, dt, 500, sigma, None);
+    let bare = worst_after(&etas, &centres);
+    println!("a 4 m zone:");
+    let (centres, etas, energy) = hump_in(48, panel, dt, 500, sigma, Some(4.0));
+    let zoned = worst_after(&etas, &centres);
+    let left = energy[500] / energy[0];
+    println!("energy left after 10 s with the zone: {left:.2e}");
+    assert!(zoned < 0.025 * a, "with the zone: {zoned:e}");
+    assert!(bare > 0.05 * a, "without the zone: {bare:e}");
+    assert!(left < 1e-3, "{left:e}");
+}
+
 #[test]
 fn the_average_acceleration_rule_keeps_the_free_waters_energy() {
     // Newmark's (¼, ½) conserves ½ẋᵀMẋ + ½xᵀKx of a linear system exactly;
@@ -128,7 +203,8 @@ fn the_average_acceleration_rule_keeps_the_free_waters_energy() {
 
 /// A small plate on a small grid: a 4 × 3 footprint in a 12 × 10 grid,
 /// three shapes (heave, pitch, a bending), a hump beside it.
-fn small(op: PlaneOperator, scheme: Scheme) -> (PlaneWater, WaterState, usize) {
+/// With `zone`, a 1 m zone (two panels) along the grid's edges.
+fn small(op: PlaneOperator, scheme: Scheme, zone: bool) -> (PlaneWater, WaterState, usize) {
     let grid = PlaneGrid::centred(12, 10, 0.5);
     let centres = grid.centres();
     let wetted: Vec<bool> = centres
@@ -140,7 +216,9 @@ fn small(op: PlaneOperator, scheme: Scheme) -> (PlaneWater, WaterState, usize) {
         centres.iter().map(|(x, _)| *x).collect(),
         centres.iter().map(|(x, y)| x * x - 0.4 + 0.3 * y).collect(),
     ];
-    let water = PlaneWater::new(grid, wetted, &shapes, 1025.0, G, scheme, op).expect("water");
+    let mut sea = sea(1025.0);
+    sea.zone = zone.then(|| PlaneZone::new(&grid, &zone_of(1.0)));
+    let water = PlaneWater::new(grid, wetted, &shapes, sea, scheme, op).expect("water");
     let mut s = WaterState::rest(centres.len());
     for (i, (x, y)) in centres.iter().enumerate() {
         s.phi_dot[i] = -G * 0.01 * (-((x - 1.5).powi(2) + y * y)).exp();
@@ -149,13 +227,15 @@ fn small(op: PlaneOperator, scheme: Scheme) -> (PlaneWater, WaterState, usize) {
 }
 
 #[test]
-fn dense_and_fast_plane_operators_agree_under_both_schemes() {
-    for scheme in [
-        Scheme::newmark(0.05, 0.25, 0.5),
-        Scheme::generalized_alpha(0.05, 0.8),
+fn dense_and_fast_plane_operators_agree_under_both_schemes_with_and_without_a_zone() {
+    for (scheme, zone) in [
+        (Scheme::newmark(0.05, 0.25, 0.5), false),
+        (Scheme::generalized_alpha(0.05, 0.8), false),
+        (Scheme::newmark(0.05, 0.25, 0.5), true),
+        (Scheme::generalized_alpha(0.05, 0.8), true),
     ] {
-        let (dense, mut sd, m) = small(PlaneOperator::Dense, scheme);
-        let (fast, mut sf, _) = small(PlaneOperator::Fast, scheme);
+        let (dense, mut sd, m) = small(PlaneOperator::Dense, scheme, zone);
+        let (fast, mut sf, _) = small(PlaneOperator::Fast, scheme, zone);
         let (mut wd, mut wf) = (dense.work(), fast.work());
         let (mut ld, mut lf) = (vec![0.0; m], vec![0.0; m]);
         let (mut worst, mut peak, mut worst_load, mut peak_load) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -180,7 +260,7 @@ fn dense_and_fast_plane_operators_agree_under_both_schemes() {
             }
         }
         println!(
-            "{:?}: dense − fast Φ̇ {worst:.2e} of a peak {peak:.3e} m²/s², history load {worst_load:.2e} of {peak_load:.3e} N",
+            "{:?}, zone {zone}: dense − fast Φ̇ {worst:.2e} of a peak {peak:.3e} m²/s², history load {worst_load:.2e} of {peak_load:.3e} N",
             scheme.kind
         );
         // Issue 26 (f): 1e-9. The fast operator's solves stop at 1e-13 of
@@ -199,7 +279,7 @@ fn dense_and_fast_plane_operators_agree_under_both_schemes() {
 fn the_waters_damping_and_added_mass_are_symmetric_and_positive() {
     // Both are Schur complements of symmetric positive definite blocks
     // (reciprocity), seen through the same modes on both sides.
-    let (water, _, _) = small(PlaneOperator::Fast, Scheme::newmark(0.05, 0.25, 0.5));
+    let (water, _, _) = small(PlaneOperator::Fast, Scheme::newmark(0.05, 0.25, 0.5), false);
     for (name, m) in [
         ("damping", water.damping()),
         ("added mass", water.added_mass()),

@@ -132,6 +132,43 @@ fn the_plates_fields_are_checked_by_name_value_and_rule() {
         "water.depth = 0.5",
         "must exceed floating_plate.draft = 1 m",
     );
+    // The absorbing zone lies in the margins (60 m of 5 m panels here),
+    // one undamped panel inside it and two panels deep at least.
+    let zone = |length: f64| {
+        let mut d = doc(PLATE);
+        d["water"]["absorbing_zone"] = json!({ "length": length });
+        d
+    };
+    refused_with(
+        &zone(60.0),
+        "water.absorbing_zone.length = 60",
+        "must leave at least one undamped panel (5 m) between the plate and the zone: the grid's narrower margin is 60 m, so at most 55 m",
+    );
+    refused_with(
+        &zone(8.0),
+        "water.absorbing_zone.length = 8",
+        "must span at least 2 panels (2 × 5 m)",
+    );
+    refused_with(
+        &zone(-1.0),
+        "water.absorbing_zone.length = -1",
+        "must be a finite number > 0",
+    );
+    assert!(errors(&zone(55.0)).is_empty(), "{:?}", errors(&zone(55.0)));
+    // `check` shows it, resolved, with the undamped gaps beside the plate.
+    let c = Config::from_json(&zone(40.0).to_string())
+        .and_then(landing_fsi::plan::resolve)
+        .expect("valid");
+    let report = landing_fsi::tools::plate_check::PlateCheckReport::new(&c);
+    let z = report.grid.absorbing_zone.as_ref().expect("a zone");
+    assert_eq!((z.gap_x, z.gap_y), (20.0, 20.0));
+    assert_eq!(
+        z.strength,
+        landing_fsi::water::zone::default_strength(40.0, c.gravity)
+    );
+    assert!(report
+        .to_string()
+        .contains("absorbing zone  40 m in from each of the grid's four edges, starting 20 m beyond the plate's ends"));
     // An aircraft on the plate meets the gear's rules against the plate's
     // deck (the paper's touchdown is below the 3 m plate's top).
     let mut landing = doc(PLATE);

@@ -10,8 +10,10 @@ use common::{bin, temp_path};
 use landing_fsi::observe::plate::{PlateHistory, PlateSimulation};
 use landing_fsi::structure::plate_static::patch_centre_deflection;
 use landing_fsi::time::plate_model::PlateModel;
+use landing_fsi::water::plane::steady::FloatingPlate;
 use landing_fsi::Config;
 use serde_json::{json, Value};
+use std::f64::consts::PI;
 use std::sync::atomic::AtomicBool;
 
 const RHO: f64 = 1000.0;
@@ -132,6 +134,78 @@ fn a_footprint_on_a_large_plate_deflects_as_on_the_infinite_plate() {
     println!("ℓ × ℓ footprint: plate {w0:e} (after 20 steps {w1:e}), infinite plate {want:e}");
     assert!((w0 / want - 1.0).abs() < 0.02, "{w0:e} vs {want:e}");
     assert!((w1 / w0 - 1.0).abs() < 1e-9, "{w1:e} vs {w0:e}");
+}
+
+/// (d) A moving footprint against the infinite plate's steady solution
+/// (src/water/plane/steady.rs). A footprint ℓ × ℓ on the centreline of a
+/// plate 32ℓ × 8ℓ (D = 4e8 N m, 250 kg/m², ℓ = 14.1 m; 40 × 10 plate
+/// functions, panels of ℓ/2, 3ℓ of free surface with a 2ℓ zone), settled
+/// at rest at X = −13ℓ, accelerates at 1 m/s² to U = 0.5 c_min = 7.75 m/s
+/// (7.7 s) and rolls on at U to t = 30 s. There the infinite plate's
+/// steady deflection under the load is 9.8 % deeper than the static one
+/// (and the finite plate's static is the infinite one's to 0.2 % along
+/// the path, measured). What the run leaves behind is long water waves
+/// whose group velocity √(g/k)/2 is U (k = g/4U², 154 m): they go with
+/// the load, at ω − Uk = g/(4U) in its frame (a period of 8πU/g = 19.8
+/// s), and fade slowly (+4.1 % at 11.5 s, −2.0 % at 21 s, +1.9 % at 29.5
+/// s, measured). Over the last such period of the run W under the load
+/// averages the steady deflection within 1 % (the bound; measured
+/// +0.55 %), and stays within 5 % of it at every step of that period
+/// (measured 4.1 %, at its start).
+#[test]
+fn a_moving_footprint_averages_the_infinite_plates_steady_deflection() {
+    let (d, m) = (4.0e8, 250.0);
+    let k = 1025.0 * G;
+    let ell = (d / k).powf(0.25);
+    let plate = FloatingPlate {
+        bending_stiffness: d,
+        mass: m,
+        density: 1025.0,
+        gravity: G,
+    };
+    let u = 0.5 * plate.least_phase_speed();
+    let weight = 2.0e5;
+    let v = json!({
+        "gravity": G,
+        "landing_beam": { "length": 1.0, "bending_stiffness": 1.0e10, "mass_per_length": weight / G, "modes": 2 },
+        "floating_plate": { "length": 32.0 * ell, "breadth": 8.0 * ell, "thickness": 1.0, "draft": m / 1025.0,
+                            "bending_stiffness": d, "poisson_ratio": 0.3, "mass_per_area": m,
+                            "modes": { "x": 40, "y": 10 } },
+        "gear": [{ "name": "main", "position": 0.0, "stiffness": 1.0e9, "damping": 0.0, "free_length": 1.0,
+                   "footprint": { "length": ell, "width": ell } }],
+        "touchdown": { "x": -13.0 * ell, "z": 1.5, "vx": 0.0, "vz": 0.0, "settled": true },
+        "motion": [{ "ax": 1.0, "until": { "speed": u } }],
+        "water": { "density": 1025.0, "panel_size": 0.5 * ell, "margin": 3.0 * ell,
+                   "absorbing_zone": { "length": 2.0 * ell } },
+        "time": { "step": 0.05, "end": 30.0 }
+    });
+    let (_, h) = run(&v);
+    let steady = plate
+        .steady_footprint_deflection(weight, ell, ell, u, 0.0, 0.0)
+        .expect("below c_min");
+    let stat = -patch_centre_deflection(weight, ell, ell, d, k);
+    let period = 8.0 * PI * u / G;
+    let last = h.steps.last().expect("steps").t;
+    let window: Vec<f64> = h
+        .steps
+        .iter()
+        .filter(|s| s.t > last - period)
+        .map(|s| s.deck[0].w)
+        .collect();
+    let mean = window.iter().sum::<f64>() / window.len() as f64;
+    let worst = window
+        .iter()
+        .map(|w| (w / steady - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "U = {u:.3} m/s: steady {steady:.5e} m, static {stat:.5e} m ({:+.2} %); the run's mean over the last {period:.1} s {mean:.5e} m ({:+.2} % of steady), worst step {:.2} %",
+        100.0 * (steady / stat - 1.0),
+        100.0 * (mean / steady - 1.0),
+        100.0 * worst
+    );
+    assert!((steady / stat - 1.0) > 0.05, "the speed must tell");
+    assert!((mean / steady - 1.0).abs() < 0.01, "{mean:e} vs {steady:e}");
+    assert!(worst < 0.05, "{worst}");
 }
 
 /// (e) The energy balance closes: the aircraft dropped from rest onto an

@@ -151,13 +151,6 @@ fn grid_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
             );
         }
     }
-    if w.absorbing_zone.is_some() {
-        p.push(
-            "water.absorbing_zone",
-            "",
-            "on a floating_plate's four sides is not in this build yet: leave it out (the grid's margin delays the reflections instead)".into(),
-        );
-    }
     let sides_sound = [fp.length, fp.breadth]
         .iter()
         .all(|v| v.is_finite() && *v > 0.0);
@@ -202,6 +195,9 @@ fn grid_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
             p.non_negative(path[1], my);
         }
     }
+    if let Some(z) = &w.absorbing_zone {
+        zone_problems(c, fp, z, p);
+    }
     if w.operator == Some(WaterOperator::Dense) {
         if let Some((nx, ny)) = grid_counts(c) {
             if nx * ny > MAX_DENSE_PANELS {
@@ -215,6 +211,50 @@ fn grid_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
                 );
             }
         }
+    }
+}
+
+/// The absorbing zone along the grid's four sides: it lies in the margins,
+/// at least two panels deep, with at least one undamped panel between it
+/// and the plate on every side.
+fn zone_problems(c: &Config, fp: &FloatingPlate, z: &AbsorbingZone, p: &mut Problems) {
+    p.positive("water.absorbing_zone.length", z.length);
+    if let Some(s) = z.strength {
+        p.positive("water.absorbing_zone.strength", s);
+    }
+    let Some((nx, ny)) = grid_counts(c) else {
+        return;
+    };
+    let h = c
+        .water
+        .panel_size
+        .or_else(|| default_panel_size(fp.length, fp.breadth));
+    let (Some(h), true) = (h, z.length.is_finite() && z.length > 0.0) else {
+        return;
+    };
+    let (px, py) = (
+        whole_panels(fp.length, h).unwrap_or(0),
+        whole_panels(fp.breadth, h).unwrap_or(0),
+    );
+    // The margins as the grid has them: whole panels beyond each edge.
+    let margin = ((nx - px) / 2).min((ny - py) / 2) as f64 * h;
+    if z.length > margin - h {
+        p.push(
+            "water.absorbing_zone.length",
+            z.length,
+            format!(
+                "must leave at least one undamped panel ({h} m) between the plate and the zone: the grid's narrower margin is {margin} m, so at most {} m (or widen water.margin)",
+                margin - h
+            ),
+        );
+    } else if z.length < 2.0 * h {
+        p.push(
+            "water.absorbing_zone.length",
+            z.length,
+            format!(
+                "must span at least 2 panels (2 × {h} m): a shorter zone has no damped panel to ramp over"
+            ),
+        );
     }
 }
 

@@ -14,7 +14,8 @@ use crate::time::coupled::{system_inverse, AircraftLoads, Coupled};
 use crate::time::model::ModelError;
 use crate::time::scheme::Scheme;
 use crate::water::plane::grid::PlaneGrid;
-use crate::water::plane::water::{PlaneOperator, PlaneWater};
+use crate::water::plane::water::{PlaneOperator, PlaneSea, PlaneWater};
+use crate::water::plane::zone::PlaneZone;
 use crate::water::Hydrodynamics;
 use nalgebra::{DMatrix, DVector};
 
@@ -77,16 +78,17 @@ impl PlateModel {
             Some(WaterOperator::Dense) => PlaneOperator::Dense,
             _ => PlaneOperator::Fast,
         };
-        let water = PlaneWater::new(
-            grid,
-            wetted.clone(),
-            &shapes,
-            c.water.density,
-            c.gravity,
-            nm,
-            operator,
-        )
-        .map_err(ModelError::PlaneWater)?;
+        let sea = PlaneSea {
+            density: c.water.density,
+            gravity: c.gravity,
+            zone: c
+                .water
+                .absorbing_zone
+                .as_ref()
+                .map(|z| PlaneZone::new(&grid, z)),
+        };
+        let water = PlaneWater::new(grid, wetted.clone(), &shapes, sea, nm, operator)
+            .map_err(ModelError::PlaneWater)?;
         let fp = water.footprint();
         let modes_at_footprint = DMatrix::from_fn(fp.len(), plate.len(), |k, m| shapes[m][fp[k]]);
         let footprint_centres = fp.iter().map(|&i| centres[i]).collect();

@@ -67,6 +67,26 @@ pub struct GridReport {
     pub margin_y: f64,
     /// "fast" or "dense".
     pub operator: String,
+    /// The absorbing zone along the grid's four sides, if any.
+    pub absorbing_zone: Option<PlateZoneReport>,
+}
+
+/// The absorbing zone of the plate's water as `check` reports it.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlateZoneReport {
+    /// Its depth in from each edge of the grid (m).
+    pub length: f64,
+    /// ν_max (1/s), resolved.
+    pub strength: f64,
+    /// "both" or "kinematic", and "quadratic" or "cubic".
+    pub form: String,
+    pub ramp: String,
+    /// Undamped free surface between the plate's ends, and its sides, and
+    /// the zone (m).
+    pub gap_x: f64,
+    pub gap_y: f64,
+    /// The longest wave it absorbs to 2 % in 2-D (m): about its length.
+    pub longest_absorbed: f64,
 }
 
 impl PlateCheckReport {
@@ -115,6 +135,7 @@ fn grid_report(c: &Config) -> GridReport {
         (fp.length / h).round() as usize,
         (fp.breadth / h).round() as usize,
     );
+    let (margin_x, margin_y) = (0.5 * (nx - px) as f64 * h, 0.5 * (ny - py) as f64 * h);
     GridReport {
         panel_size: h,
         panel_size_given: Some(h)
@@ -122,12 +143,21 @@ fn grid_report(c: &Config) -> GridReport {
         panels_x: nx,
         panels_y: ny,
         plate_panels: px * py,
-        margin_x: 0.5 * (nx - px) as f64 * h,
-        margin_y: 0.5 * (ny - py) as f64 * h,
+        margin_x,
+        margin_y,
         operator: match c.water.operator {
             Some(crate::config::WaterOperator::Dense) => "dense".into(),
             _ => "fast".into(),
         },
+        absorbing_zone: c.water.absorbing_zone.as_ref().map(|z| PlateZoneReport {
+            length: z.length,
+            strength: z.strength.expect("resolved"),
+            form: format!("{:?}", z.form.expect("resolved")).to_lowercase(),
+            ramp: format!("{:?}", z.ramp.expect("resolved")).to_lowercase(),
+            gap_x: margin_x - z.length,
+            gap_y: margin_y - z.length,
+            longest_absorbed: crate::tools::check::ZONE_BAND * z.length,
+        }),
     }
 }
 
@@ -175,6 +205,13 @@ impl fmt::Display for PlateCheckReport {
             g.margin_y,
             g.operator
         )?;
+        if let Some(z) = &g.absorbing_zone {
+            writeln!(
+                f,
+                "absorbing zone  {} m in from each of the grid's four edges, starting {} m beyond the plate's ends and {} m beyond its sides, ν up to {:.4} 1/s ({}, {}): absorbs waves up to about {} m",
+                z.length, z.gap_x, z.gap_y, z.strength, z.form, z.ramp, z.longest_absorbed
+            )?;
+        }
         for u in &self.gear {
             writeln!(
                 f,

@@ -20,11 +20,12 @@
 //! stepped in time behind the stepper's seam ([`water`]), checked against
 //! closed forms; and the infinite plate's steady response to a moving
 //! footprint ([`steady`]), the reference a settled moving-load run will be
-//! checked against. A model that holds a plate and this water, the absorbing
-//! zone on four sides and the bed's image are the next parts of issue 26.
+//! checked against; and the absorbing zone along the grid's four sides
+//! ([`zone`]). The bed's image is the next part of issue 26.
 
 pub mod grid;
 pub mod impulsive;
 pub mod single_layer;
 pub mod steady;
 pub mod water;
+pub mod zone;

@@ -20,12 +20,23 @@
 //! depends only on its inputs. The load on mode m is `−C_d Φ̇_S`, `C_d = ρ h² Φ_Pᵀ` (pressure
 //! −ρ φ_t on each footprint panel of area h²); hydrostatics are the
 //! structure's.
+//!
+//! With the absorbing zone ([`PlaneZone`]) the free-surface condition on a
+//! zone panel is φ̈ + N₁ φ̇ + N₀ φ + g φ_n = 0, so column j of G in M is
+//! scaled by `D_j = w4 + N₁_j + a1 N₀_j` and the history's w gains
+//! `N₁ (g_d/a1 − r Φ̇)` there, as in 2-D (src/water/zone.rs). The
+//! free-surface block `a1 I + (1/g) S_FF D` is no longer symmetric; with
+//! `s = (D/w4)^½` and `z = s y_F` it is `(a1 I + (w4/g) s S_FF s) z = s b_F`,
+//! symmetric positive definite again, preconditioned by `s⁻¹ P s⁻¹` with P
+//! the circulant inverse above (s = 1 without a zone, and the step is then
+//! exactly the zone-less one).
 
 use crate::numerics::cg::{preconditioned_cg_in, CgWork};
 use crate::time::scheme::Scheme;
 use crate::water::plane::grid::PlaneGrid;
 use crate::water::plane::impulsive::footprint_potential;
 use crate::water::plane::single_layer::{DenseSingleLayer, FastScratch, FastSingleLayer};
+use crate::water::plane::zone::PlaneZone;
 use crate::water::{Hydrodynamics, WaterState, WaterWork};
 use nalgebra::DMatrix;
 use rayon::prelude::*;
@@ -53,6 +64,16 @@ enum Solver {
     Fast,
 }
 
+/// The water's own constants: density, gravity and the absorbing zone.
+pub struct PlaneSea {
+    /// ρ (kg/m³).
+    pub density: f64,
+    /// g (m/s²).
+    pub gravity: f64,
+    /// The absorbing zone's rates on the grid, if there is one.
+    pub zone: Option<PlaneZone>,
+}
+
 /// The plate's water on a plane grid.
 pub struct PlaneWater {
     grid: PlaneGrid,
@@ -65,6 +86,10 @@ pub struct PlaneWater {
     solver: Solver,
     scheme: Scheme,
     gravity: f64,
+    zone: Option<PlaneZone>,
+    /// s = (D/w4)^½ on the free surface's panels (free order): 1 off the
+    /// zone.
+    scale: Vec<f64>,
     /// C = M⁻¹ G̃ (N × M_f).
     c: DMatrix<f64>,
     density: f64,
@@ -99,21 +124,44 @@ pub struct PlaneWork {
 impl PlaneWater {
     /// The water on `grid` under a plate whose footprint is the panels
     /// with `wetted` set, coupled to modes whose values at every panel
-    /// centre are `shapes[m]` (only the footprint's are used), for water of
-    /// `density` (kg/m³) under `gravity` (m/s²), stepped by `scheme`.
+    /// centre are `shapes[m]` (only the footprint's are used), for the
+    /// water of `sea`, stepped by `scheme`.
     pub fn new(
         grid: PlaneGrid,
         wetted: Vec<bool>,
         shapes: &[Vec<f64>],
-        density: f64,
-        gravity: f64,
+        sea: PlaneSea,
         scheme: Scheme,
         operator: PlaneOperator,
     ) -> Result<PlaneWater, String> {
+        let PlaneSea {
+            density,
+            gravity,
+            zone,
+        } = sea;
         let n = grid.len();
         assert_eq!(wetted.len(), n, "one flag a panel");
         let free: Vec<usize> = (0..n).filter(|&i| !wetted[i]).collect();
         let footprint: Vec<usize> = (0..n).filter(|&i| wetted[i]).collect();
+        if let Some(z) = &zone {
+            assert_eq!(z.nu.len(), n, "the zone's rates on the grid");
+            assert!(
+                z.panels.iter().all(|&i| !wetted[i]),
+                "the absorbing zone lies on the free surface"
+            );
+        }
+        // D_j (w4 off the zone, exactly) on every panel.
+        let column = match &zone {
+            Some(z) => z.column_scale(scheme.w4, scheme.a1),
+            None => vec![scheme.w4; n],
+        };
+        let scale: Vec<f64> = match &zone {
+            Some(_) => free
+                .iter()
+                .map(|&i| (column[i] / scheme.w4).sqrt())
+                .collect(),
+            None => vec![1.0; free.len()],
+        };
         let fast = FastSingleLayer::new(&grid);
         let area = grid.panel * grid.panel;
         let modes = shapes.len();
@@ -127,9 +175,13 @@ impl PlaneWater {
         let solver = match operator {
             PlaneOperator::Dense => {
                 let s = DenseSingleLayer::new(&grid);
-                let k = scheme.w4 / gravity;
-                let mut m =
-                    DMatrix::from_fn(n, n, |i, j| if wetted[j] { 0.0 } else { k * s.get(i, j) });
+                let mut m = DMatrix::from_fn(n, n, |i, j| {
+                    if wetted[j] {
+                        0.0
+                    } else {
+                        column[j] / gravity * s.get(i, j)
+                    }
+                });
                 for i in 0..n {
                     m[(i, i)] += scheme.a1;
                 }
@@ -168,6 +220,8 @@ impl PlaneWater {
             solver,
             scheme,
             gravity,
+            zone,
+            scale,
             c: DMatrix::zeros(n, modes),
             density,
             cd,
@@ -258,22 +312,22 @@ impl PlaneWater {
     /// [`PlaneWater::respond`] uses).
     fn solve_m(&self, b: &[f64], y: &mut [f64], w: &mut PlaneWork) -> Result<(), String> {
         let (a1, k) = (self.scheme.a1, self.scheme.w4 / self.gravity);
-        for (r, &i) in w.rhs.iter_mut().zip(&self.free) {
-            *r = b[i];
+        for ((r, &i), s) in w.rhs.iter_mut().zip(&self.free).zip(&self.scale) {
+            *r = s * b[i];
         }
-        let (fast, free) = (&self.fast, &self.free);
+        let (fast, free, scale) = (&self.fast, &self.free, &self.scale);
         let (full, out, fft) = (&mut w.full, &mut w.out, &mut w.fft);
         let (pre_in, pre_out, pre_fft) = (&mut w.pre_in, &mut w.pre_out, &mut w.pre_fft);
         preconditioned_cg_in(
             &mut w.cg,
             |x, ax| {
                 full.iter_mut().for_each(|f| *f = 0.0);
-                for (v, &i) in x.iter().zip(free) {
-                    full[i] = *v;
+                for ((v, &i), s) in x.iter().zip(free).zip(scale) {
+                    full[i] = s * v;
                 }
                 fast.apply(full, out, fft);
-                for ((a, v), &i) in ax.iter_mut().zip(x).zip(free) {
-                    *a = a1 * v + k * out[i];
+                for (((a, v), &i), s) in ax.iter_mut().zip(x).zip(free).zip(scale) {
+                    *a = a1 * v + k * s * out[i];
                 }
             },
             // The whole grid's circulant inverse, restricted to the free
@@ -281,12 +335,12 @@ impl PlaneWater {
             // away from the footprint's edge.
             |r, z| {
                 pre_in.iter_mut().for_each(|f| *f = 0.0);
-                for (v, &i) in r.iter().zip(free) {
-                    pre_in[i] = *v;
+                for ((v, &i), s) in r.iter().zip(free).zip(scale) {
+                    pre_in[i] = v / s;
                 }
                 fast.approximate_inverse(a1, k, pre_in, pre_out, pre_fft);
-                for (zi, &i) in z.iter_mut().zip(free) {
-                    *zi = pre_out[i];
+                for ((zi, &i), s) in z.iter_mut().zip(free).zip(scale) {
+                    *zi = pre_out[i] / s;
                 }
             },
             &w.rhs,
@@ -295,14 +349,14 @@ impl PlaneWater {
             MAX_ITERATIONS,
         )
         .map_err(|r| format!("the free-surface solve did not converge (residual {r:e})"))?;
-        // y_P = (b_P − k S_PF y_F)/a1.
+        // y_F = z/s, and y_P = (b_P − k S_PF s² y_F)/a1 = (b_P − k S_PF s z)/a1.
         w.full.iter_mut().for_each(|f| *f = 0.0);
-        for (v, &i) in w.y_free.iter().zip(&self.free) {
-            w.full[i] = *v;
+        for ((v, &i), s) in w.y_free.iter().zip(&self.free).zip(&self.scale) {
+            w.full[i] = s * v;
         }
         self.fast.apply(&w.full, &mut w.out, &mut w.fft);
-        for (v, &i) in w.y_free.iter().zip(&self.free) {
-            y[i] = *v;
+        for ((v, &i), s) in w.y_free.iter().zip(&self.free).zip(&self.scale) {
+            y[i] = v / s;
         }
         for &i in &self.footprint {
             y[i] = (b[i] - k * w.out[i]) / a1;
@@ -374,8 +428,13 @@ impl Hydrodynamics for PlaneWater {
             };
             w.w[i] = sc.w4 * s.phi_dot[i] - sc.w5 * s.phi_ddot[i] + k * w.g_d[i];
         }
-        self.respond(w);
         let inv_a1 = 1.0 / sc.a1;
+        if let Some(z) = &self.zone {
+            for &i in &z.panels {
+                w.w[i] += z.n1[i] * (w.g_d[i] * inv_a1 - sc.r * s.phi_dot[i]);
+            }
+        }
+        self.respond(w);
         for (h, g) in w.h.iter_mut().zip(&w.g_d) {
             *h -= g * inv_a1;
         }
