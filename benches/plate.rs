@@ -20,6 +20,11 @@ use landing_fsi::water::{Hydrodynamics, WaterState};
 use std::time::Instant;
 
 fn water(n: usize, op: PlaneOperator) -> PlaneWater {
+    water_over(n, op, None)
+}
+
+/// [`water`] over a bed `depth` m down (None: deep).
+fn water_over(n: usize, op: PlaneOperator, depth: Option<f64>) -> PlaneWater {
     let grid = PlaneGrid::centred(2 * n, n, 1.0);
     let centres = grid.centres();
     let (hx, hy) = (0.5 * n as f64, 0.25 * n as f64);
@@ -43,6 +48,7 @@ fn water(n: usize, op: PlaneOperator) -> PlaneWater {
             density: 1025.0,
             gravity: 9.81,
             zone: None,
+            depth,
         },
         Scheme::newmark(0.05, 0.25, 0.5),
         op,
@@ -107,6 +113,24 @@ fn main() {
             "-",
             1e3 * f,
             "-"
+        );
+    }
+    println!("\none fast step deep and over a bed n/4 m down, side by side, best of {repeats}:");
+    println!(
+        "{:>10} {:>8} {:>14} {:>14} {:>8}",
+        "grid", "panels", "deep (ms)", "bed (ms)", "ratio"
+    );
+    for n in [32, 64] {
+        let deep = water(n, PlaneOperator::Fast);
+        let bed = water_over(n, PlaneOperator::Fast, Some(0.25 * n as f64));
+        let (d, b) = (per_step(&deep, 10, repeats), per_step(&bed, 10, repeats));
+        println!(
+            "{:>10} {:>8} {:>14.3} {:>14.3} {:>8.2}",
+            format!("{}×{n}", 2 * n),
+            2 * n * n,
+            1e3 * d,
+            1e3 * b,
+            b / d
         );
     }
     println!("\nthe product S x alone, best of {repeats}:");

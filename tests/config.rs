@@ -121,6 +121,9 @@ const PLATE_LANDING_ONLY: [&str; 6] = [
 fn plate_landing_for(path: &str) -> Value {
     let mut doc = resolved(&parse(&std::fs::read_to_string(PLATE_LANDING).unwrap()).unwrap());
     doc["landing_beam"]["roll_inertia"] = json!(0.5);
+    // Its zone fits its own margin only: without the margin it would not,
+    // and the plate-only paths are probed one at a time.
+    doc["water"].as_object_mut().unwrap().remove("absorbing_zone");
     if path.starts_with("water.margin") {
         doc["water"]["margin"] = json!({ "x": 9.75, "y": 3.9 });
     }
@@ -293,7 +296,21 @@ fn schema_is_valid_draft_2020_12_with_titles_and_closed_objects() {
 #[test]
 fn schema_validates_the_shipped_examples_and_their_resolved_forms() {
     let v = validator();
-    for path in [PAPER, CAR] {
+    // Every configuration in examples/ (the sweep specifications are
+    // another format), as shipped and resolved.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples");
+    let mut paths: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path().to_string_lossy().into_owned())
+        .filter(|p| p.ends_with(".json"))
+        .filter(|p| {
+            let d = read_json(p);
+            d.get("floating_beam").is_some() || d.get("floating_plate").is_some()
+        })
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 13, "{paths:?}");
+    for path in paths.iter().map(String::as_str) {
         let doc = read_json(path);
         let errors: Vec<String> = v.iter_errors(&doc).map(|e| e.to_string()).collect();
         assert!(errors.is_empty(), "{path}: {errors:?}");

@@ -29,6 +29,7 @@ fn sea(density: f64) -> PlaneSea {
         density,
         gravity: G,
         zone: None,
+        depth: None,
     }
 }
 
@@ -39,12 +40,20 @@ type Hump = (Vec<(f64, f64)>, Vec<Vec<f64>>, Vec<f64>);
 /// (Φ = 0, Φ̇ = −g η₀, Φ̈ = 0: the equation at t = 0), stepped `steps`
 /// times; returns the grid's centres and η = −Φ̇/g after each step.
 fn hump(n: usize, panel: f64, dt: f64, steps: usize, sigma: f64) -> Hump {
-    hump_in(n, panel, dt, steps, sigma, None)
+    hump_in(n, panel, dt, steps, sigma, None, None)
 }
 
 /// [`hump`] with an absorbing zone of `zone` m (default strength, form
-/// and ramp) along the grid's four edges.
-fn hump_in(n: usize, panel: f64, dt: f64, steps: usize, sigma: f64, zone: Option<f64>) -> Hump {
+/// and ramp) along the grid's four edges, over a bed `depth` m down.
+fn hump_in(
+    n: usize,
+    panel: f64,
+    dt: f64,
+    steps: usize,
+    sigma: f64,
+    zone: Option<f64>,
+    depth: Option<f64>,
+) -> Hump {
     let grid = PlaneGrid::centred(n, n, panel);
     let centres = grid.centres();
     let zone = zone.map(|length| PlaneZone::new(&grid, &zone_of(length)));
@@ -56,6 +65,7 @@ fn hump_in(n: usize, panel: f64, dt: f64, steps: usize, sigma: f64, zone: Option
             density: 1000.0,
             gravity: G,
             zone,
+            depth,
         },
         Scheme::newmark(dt, 0.25, 0.5),
         PlaneOperator::Fast,
@@ -103,6 +113,15 @@ fn bessel_j0(x: f64) -> f64 {
 /// The Cauchy–Poisson elevation of the hump in infinitely deep water:
 /// η(ρ, t) = A σ² ∫₀^∞ k e^{−σ²k²/2} cos(√(gk) t) J₀(kρ) dk.
 fn cauchy_poisson(a: f64, sigma: f64, rho: f64, t: f64) -> f64 {
+    cauchy_poisson_over(a, sigma, rho, t, None)
+}
+
+/// The same over a bed `depth` m down: ω² = g k tanh(kh) in place of gk.
+fn cauchy_poisson_over(a: f64, sigma: f64, rho: f64, t: f64, depth: Option<f64>) -> f64 {
+    let omega = |k: f64| match depth {
+        Some(h) => (G * k * (k * h).tanh()).sqrt(),
+        None => (G * k).sqrt(),
+    };
     let (k, w) = landing_fsi::numerics::quadrature::composite_gauss(0.0, 9.0 / sigma, 120, 16);
     a * sigma
         * sigma
@@ -111,7 +130,7 @@ fn cauchy_poisson(a: f64, sigma: f64, rho: f64, t: f64) -> f64 {
             .map(|(k, w)| {
                 w * k
                     * (-0.5 * sigma * sigma * k * k).exp()
-                    * ((G * k).sqrt() * t).cos()
+                    * (omega(*k) * t).cos()
                     * bessel_j0(k * rho)
             })
             .sum::<f64>()
@@ -174,16 +193,57 @@ fn a_zone_on_four_sides_lets_the_hump_leave_the_grid() {
         all
     };
     println!("no zone:");
-    let (centres, etas, _) = hump_in(48, panel, dt, 500, sigma, None);
+    let (centres, etas, _) = hump_in(48, panel, dt, 500, sigma, None, None);
     let bare = worst_after(&etas, &centres);
     println!("a 4 m zone:");
-    let (centres, etas, energy) = hump_in(48, panel, dt, 500, sigma, Some(4.0));
+    let (centres, etas, energy) = hump_in(48, panel, dt, 500, sigma, Some(4.0), None);
     let zoned = worst_after(&etas, &centres);
     let left = energy[500] / energy[0];
     println!("energy left after 10 s with the zone: {left:.2e}");
     assert!(zoned < 0.025 * a, "with the zone: {zoned:e}");
     assert!(bare > 0.05 * a, "without the zone: {bare:e}");
     assert!(left < 1e-3, "{left:e}");
+}
+
+/// Over a bed σ deep (h = 1 m) the hump (σ = 1 m, panels σ/4 over ±8σ,
+/// Δt = 0.04 s) spreads as the finite-depth Cauchy–Poisson integral
+/// (ω² = gk tanh kh): within 4σ of the centre at t = 1 s and 2 s, before
+/// what leaves the grid could come back (its fastest waves, √(gh) = 3.1
+/// m/s, reach the edge and return within 4σ after 3.8 s). Measured: 0.22
+/// and 0.17 % of A against the finite-depth integral, 14.8 and 12.4 %
+/// against the deep one; asserted 1.5 % (the deep water's test above
+/// allows 3 %), and the deep integral must be off by more than 2 %, so
+/// that the test tells the depth. (On ±6σ the truncation shows by t = 2
+/// s: 1.7 %.) The free water's energy is kept to the
+/// solves' tolerance (Newmark's average acceleration, the bed's map
+/// symmetric).
+#[test]
+fn over_a_bed_the_hump_spreads_as_finite_depth_cauchy_poisson_says() {
+    let (sigma, panel, depth, a) = (1.0, 0.25, 1.0, 0.01);
+    let (centres, etas, energy) = hump_in(64, panel, 0.04, 50, sigma, None, Some(depth));
+    for (step, t) in [(25, 1.0), (50, 2.0)] {
+        let (mut worst, mut worst_deep) = (0.0f64, 0.0f64);
+        for ((x, y), e) in centres.iter().zip(&etas[step - 1]) {
+            let rho = x.hypot(*y);
+            if rho < 4.0 * sigma && y.abs() < 0.5 * panel + 1e-9 {
+                worst = worst.max((e - cauchy_poisson_over(a, sigma, rho, t, Some(depth))).abs());
+                worst_deep = worst_deep.max((e - cauchy_poisson(a, sigma, rho, t)).abs());
+            }
+        }
+        println!(
+            "t = {t} s over a bed 1 m down: worst |η − η_CP(h)| {:.2} % of A; against deep water's η_CP {:.2} %",
+            100.0 * worst / a,
+            100.0 * worst_deep / a
+        );
+        assert!(worst < 0.015 * a, "t = {t}: {worst:e}");
+        assert!(worst_deep > 0.02 * a, "t = {t}: the depth must tell");
+    }
+    let drift = energy
+        .iter()
+        .map(|e| (e / energy[0] - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!("energy: largest relative drift over 50 steps {drift:.2e}");
+    assert!(drift < 1e-9, "{drift:e}");
 }
 
 #[test]
@@ -203,8 +263,14 @@ fn the_average_acceleration_rule_keeps_the_free_waters_energy() {
 
 /// A small plate on a small grid: a 4 × 3 footprint in a 12 × 10 grid,
 /// three shapes (heave, pitch, a bending), a hump beside it.
-/// With `zone`, a 1 m zone (two panels) along the grid's edges.
-fn small(op: PlaneOperator, scheme: Scheme, zone: bool) -> (PlaneWater, WaterState, usize) {
+/// With `zone`, a 1 m zone (two panels) along the grid's edges; with
+/// `bed`, a bed 0.8 m down.
+fn small(
+    op: PlaneOperator,
+    scheme: Scheme,
+    zone: bool,
+    bed: bool,
+) -> (PlaneWater, WaterState, usize) {
     let grid = PlaneGrid::centred(12, 10, 0.5);
     let centres = grid.centres();
     let wetted: Vec<bool> = centres
@@ -218,6 +284,7 @@ fn small(op: PlaneOperator, scheme: Scheme, zone: bool) -> (PlaneWater, WaterSta
     ];
     let mut sea = sea(1025.0);
     sea.zone = zone.then(|| PlaneZone::new(&grid, &zone_of(1.0)));
+    sea.depth = bed.then_some(0.8);
     let water = PlaneWater::new(grid, wetted, &shapes, sea, scheme, op).expect("water");
     let mut s = WaterState::rest(centres.len());
     for (i, (x, y)) in centres.iter().enumerate() {
@@ -227,15 +294,21 @@ fn small(op: PlaneOperator, scheme: Scheme, zone: bool) -> (PlaneWater, WaterSta
 }
 
 #[test]
-fn dense_and_fast_plane_operators_agree_under_both_schemes_with_and_without_a_zone() {
-    for (scheme, zone) in [
-        (Scheme::newmark(0.05, 0.25, 0.5), false),
-        (Scheme::generalized_alpha(0.05, 0.8), false),
-        (Scheme::newmark(0.05, 0.25, 0.5), true),
-        (Scheme::generalized_alpha(0.05, 0.8), true),
+fn dense_and_fast_plane_operators_agree_under_both_schemes_with_a_zone_and_a_bed() {
+    let (newmark, alpha) = (
+        Scheme::newmark(0.05, 0.25, 0.5),
+        Scheme::generalized_alpha(0.05, 0.8),
+    );
+    for (scheme, zone, bed) in [
+        (newmark, false, false),
+        (alpha, false, false),
+        (newmark, true, false),
+        (alpha, true, false),
+        (newmark, false, true),
+        (alpha, true, true),
     ] {
-        let (dense, mut sd, m) = small(PlaneOperator::Dense, scheme, zone);
-        let (fast, mut sf, _) = small(PlaneOperator::Fast, scheme, zone);
+        let (dense, mut sd, m) = small(PlaneOperator::Dense, scheme, zone, bed);
+        let (fast, mut sf, _) = small(PlaneOperator::Fast, scheme, zone, bed);
         let (mut wd, mut wf) = (dense.work(), fast.work());
         let (mut ld, mut lf) = (vec![0.0; m], vec![0.0; m]);
         let (mut worst, mut peak, mut worst_load, mut peak_load) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -260,7 +333,7 @@ fn dense_and_fast_plane_operators_agree_under_both_schemes_with_and_without_a_zo
             }
         }
         println!(
-            "{:?}, zone {zone}: dense − fast Φ̇ {worst:.2e} of a peak {peak:.3e} m²/s², history load {worst_load:.2e} of {peak_load:.3e} N",
+            "{:?}, zone {zone}, bed {bed}: dense − fast Φ̇ {worst:.2e} of a peak {peak:.3e} m²/s², history load {worst_load:.2e} of {peak_load:.3e} N",
             scheme.kind
         );
         // Issue 26 (f): 1e-9. The fast operator's solves stop at 1e-13 of
@@ -279,7 +352,12 @@ fn dense_and_fast_plane_operators_agree_under_both_schemes_with_and_without_a_zo
 fn the_waters_damping_and_added_mass_are_symmetric_and_positive() {
     // Both are Schur complements of symmetric positive definite blocks
     // (reciprocity), seen through the same modes on both sides.
-    let (water, _, _) = small(PlaneOperator::Fast, Scheme::newmark(0.05, 0.25, 0.5), false);
+    let (water, _, _) = small(
+        PlaneOperator::Fast,
+        Scheme::newmark(0.05, 0.25, 0.5),
+        false,
+        false,
+    );
     for (name, m) in [
         ("damping", water.damping()),
         ("added mass", water.added_mass()),

@@ -208,6 +208,42 @@ fn a_moving_footprint_averages_the_infinite_plates_steady_deflection() {
     assert!(worst < 0.05, "{worst}");
 }
 
+/// Over a bed the plate's water tends to deep water's as the depth grows:
+/// the aircraft dropped onto the plate (as in (e)), W at the centre over
+/// 50 steps, with the bed 10² and 10⁴ plate lengths down against no bed.
+/// The images add about (1/2πh) ln(R₀/(4h e^{−γ})) to the kernel
+/// (src/water/plane/bed.rs), R₀ the grid's 33.3 m diagonal, so the
+/// difference falls as ln(h)/h: by 100 × 4.9/9.5 = 52 from h = 2 km to
+/// 200 km (measured 4.7e-4 and 9.0e-6 of the peak, a factor 52.6).
+/// Asserted: below 1e-3 and 2e-5, and the factor between 40 and 65.
+#[test]
+fn a_deep_bed_gives_deep_water() {
+    let mut v = case();
+    v["touchdown"]["settled"] = json!(false);
+    v["touchdown"]["x"] = json!(2.5);
+    let (_, deep) = run(&v);
+    let peak = deep.steps.iter().map(|s| s.w_mid.abs()).fold(0.0, f64::max);
+    let mut diffs = Vec::new();
+    for lengths in [1e2, 1e4] {
+        v["water"]["depth"] = json!(20.0 * lengths);
+        let (_, bed) = run(&v);
+        let diff = deep
+            .steps
+            .iter()
+            .zip(&bed.steps)
+            .map(|(a, b)| (a.w_mid - b.w_mid).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "bed {lengths:e} plate lengths down: |ΔW(0, 0)| ≤ {:.2e} of the peak {peak:.3e} m",
+            diff / peak
+        );
+        diffs.push(diff / peak);
+    }
+    assert!(diffs[0] < 1e-3 && diffs[1] < 2e-5, "{diffs:?}");
+    let factor = diffs[0] / diffs[1];
+    assert!((40.0..65.0).contains(&factor), "{factor}");
+}
+
 /// (e) The energy balance closes: the aircraft dropped from rest onto an
 /// elastic plate (not settled) on an undamped unit, off the centre, for
 /// 50 steps. The plane water's discrete energy is exact under Newmark's

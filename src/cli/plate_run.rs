@@ -10,7 +10,7 @@ use landing_fsi::observe::plate::plate_scales;
 use landing_fsi::observe::plate::{
     PlateCsvHistory, PlateFanout, PlateFrame, PlateObserver, PlateSimulation,
 };
-use landing_fsi::observe::{time_of, HISTORY_COLUMNS, HISTORY_LEN};
+use landing_fsi::observe::{time_of, ContactChange, HISTORY_COLUMNS, HISTORY_LEN};
 use landing_fsi::time::plate_model::PlateModel;
 use landing_fsi::Config;
 use std::io::BufWriter;
@@ -22,6 +22,8 @@ use std::sync::atomic::AtomicBool;
 struct PlatePeaks {
     peaks: Vec<(f64, f64)>,
     scales: Option<(landing_fsi::observe::Scales, f64, f64)>,
+    /// Every unit's touchdowns and lift-offs: (unit, what, when in s).
+    events: Vec<(usize, ContactChange, f64)>,
 }
 
 impl PlateObserver for PlatePeaks {
@@ -35,6 +37,13 @@ impl PlateObserver for PlatePeaks {
             )
         });
         let row: [f64; HISTORY_LEN] = frame.obs.headline(s, b, g);
+        self.events.extend(
+            frame
+                .obs
+                .events
+                .iter()
+                .map(|e| (e.unit, e.kind, e.t_crossing)),
+        );
         if self.peaks.is_empty() {
             self.peaks = vec![(0.0, 0.0); HISTORY_LEN - 2];
         }
@@ -84,6 +93,14 @@ pub(crate) fn simulate_plate(
                     ""
                 }
             );
+        }
+        let units = config.gear.units();
+        for &(u, kind, t) in &peaks.events {
+            let what = match kind {
+                ContactChange::Touchdown => "touches down",
+                ContactChange::LiftOff => "lifts off",
+            };
+            println!("  {:?} {what} at t = {t:.4} s", units[u].name);
         }
         if let Some(h) = &args.history {
             println!("history: {}", h.display());

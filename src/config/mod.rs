@@ -463,7 +463,7 @@ impl Touchdown {
             .fold(0.0, f64::max);
         Touchdown {
             x: s.x,
-            z: 0.5 * c.floating_beam.thickness + longest,
+            z: 0.5 * c.deck_thickness() + longest,
             y: 0.0,
             vx: s.vx,
             vz: 0.0,

@@ -81,18 +81,13 @@ pub(crate) fn plate_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
     }
     grid_problems(c, fp, p);
     if let Some(h) = c.water.depth {
+        p.positive("water.depth", h);
         let d = fp.draft;
-        if h.is_finite() && d.is_finite() && h <= d {
+        if h.is_finite() && d.is_finite() && h > 0.0 && h <= d {
             p.push(
                 "water.depth",
                 h,
                 format!("must exceed floating_plate.draft = {d} m (the bed lies below the plate's bottom)"),
-            );
-        } else {
-            p.push(
-                "water.depth",
-                h,
-                "is not in this build yet under a floating_plate (the bed's image in the 3-D water is still to come): leave it out for deep water".into(),
             );
         }
     }
@@ -280,25 +275,12 @@ pub fn grid_counts(c: &Config) -> Option<(usize, usize)> {
 }
 
 /// An aircraft on the plate: roll, each unit's place across the deck and
-/// its footprint; a take-off is still to come.
+/// its footprint (a take-off starts on the centreline, Y = 0).
 pub(crate) fn plate_aircraft_problems(c: &Config, fp: &FloatingPlate, p: &mut Problems) {
     if let Some(i) = c.landing_beam.roll_inertia {
         p.positive("landing_beam.roll_inertia", i);
     }
     p.finite("touchdown.y", c.touchdown.y);
-    for (name, given) in [
-        ("start", c.start.is_some()),
-        ("rotation", c.rotation.is_some()),
-    ] {
-        if given {
-            p.push(
-                name,
-                "",
-                "a take-off on a floating_plate is not in this build yet (a landing is: touchdown)"
-                    .into(),
-            );
-        }
-    }
     let half_b = 0.5 * fp.breadth;
     for (i, u) in c.gear.units().iter().enumerate() {
         p.finite(&c.gear.path(i, "lateral"), u.lateral);

@@ -143,6 +143,13 @@ pub struct PlateSimulation<'m> {
     stepper: Stepper<'m, PlateModel>,
     obs: PlateObservation,
     energy0: f64,
+    /// The landing beam's centre height at t = 0 (m): where a take-off's
+    /// climb-out is measured from.
+    start_height: f64,
+    /// The absorbing zone's power (ρ/g)∫∫N₁φ̇² (W) and spring energy
+    /// ½(ρ/g)∫∫N₀φ² (J) at the step observed last.
+    zone_power: f64,
+    zone_spring: f64,
     /// Mode values and derivatives scratch (one entry a plate mode).
     scratch: Vec<f64>,
 }
@@ -160,9 +167,13 @@ impl<'m> PlateSimulation<'m> {
                 ..PlateObservation::default()
             },
             energy0: 0.0,
+            start_height: 0.0,
+            zone_power: 0.0,
+            zone_spring: 0.0,
             scratch: vec![0.0; model.plate().len()],
         };
         sim.update();
+        sim.start_height = sim.obs.landing_z;
         sim.energy0 = sim.obs.energy.total;
         sim.obs.energy.residual = 0.0;
         sim
@@ -286,7 +297,9 @@ impl<'m> PlateSimulation<'m> {
 
         // Energies (D8): the structure's, then the water's, ½ρ∫φ φ_n over
         // Z = 0 (φ_n the plate's velocity on the footprint, −φ̈/g on the
-        // free surface) and ½(ρ/g)∫φ̇² over the free surface.
+        // free surface, −(φ̈ + N₁φ̇ + N₀φ)/g in the zone) and ½(ρ/g)∫φ̇²
+        // over the free surface; the zone takes (ρ/g)∫(N₁φ̇² + N₀φφ̇), as
+        // in 2-D (src/observe/line.rs).
         let mut e = Energy::default();
         stored_structure_energy(sim, &mut e);
         let (mut wk, mut fs) = (0.0, 0.0);
@@ -304,6 +317,27 @@ impl<'m> PlateSimulation<'m> {
                 -water.phi_ddot[i] / g
             };
             wk += water.phi[i] * dphi_dn;
+        }
+        let (mut zone_power, mut zone_spring) = (0.0, 0.0);
+        if let Some(z) = m.water.zone() {
+            for &i in &z.panels {
+                let (p, pd) = (water.phi[i], water.phi_dot[i]);
+                wk -= p * (z.n1[i] * pd + z.n0[i] * p) / g;
+                zone_power += z.n1[i] * pd * pd;
+                zone_spring += z.n0[i] * p * p;
+            }
+            zone_power *= rho / g * area;
+            zone_spring *= 0.5 * rho / g * area;
+            // Dissipated so far (trapezoid) plus what the spring holds now.
+            let dissipated = if o.step > 0 {
+                o.energy.zone_absorbed.unwrap_or(0.0) - self.zone_spring
+                    + 0.5 * m.scheme.dt * (self.zone_power + zone_power)
+            } else {
+                0.0
+            };
+            e.zone_absorbed = Some(dissipated + zone_spring);
+            self.zone_power = zone_power;
+            self.zone_spring = zone_spring;
         }
         e.water_kinetic = 0.5 * rho * wk * area;
         e.free_surface = 0.5 * rho / g * fs * area;
@@ -325,6 +359,21 @@ impl Stepping for PlateSimulation<'_> {
     }
     fn bottomed(&self) -> Option<String> {
         self.stepper.bottomed()
+    }
+    /// Every unit off the deck and the aircraft's centre
+    /// `start.climb_out_height` above where it stood parked, as in 2-D.
+    fn climbed_out(&self) -> bool {
+        let Some(h) = self
+            .stepper
+            .model()
+            .config
+            .start
+            .as_ref()
+            .and_then(|s| s.climb_out_height)
+        else {
+            return false;
+        };
+        self.obs.gear.in_contact.iter().all(|&c| !c) && self.obs.landing_z - self.start_height >= h
     }
 }
 

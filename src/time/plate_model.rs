@@ -86,6 +86,7 @@ impl PlateModel {
                 .absorbing_zone
                 .as_ref()
                 .map(|z| PlaneZone::new(&grid, z)),
+            depth: c.water.depth,
         };
         let water = PlaneWater::new(grid, wetted.clone(), &shapes, sea, nm, operator)
             .map_err(ModelError::PlaneWater)?;

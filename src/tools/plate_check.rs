@@ -37,6 +37,9 @@ pub struct PlateCheckReport {
     pub rolls: bool,
     /// What `run` says of the configuration.
     pub run: String,
+    /// The aircraft's motion: its phases, a take-off's rotation, lift-off
+    /// and climb-out, and the critical speeds it crosses (as in 2-D).
+    pub motion: Option<crate::tools::critical_speeds::MotionReport>,
 }
 
 /// Where a gear unit meets the deck.
@@ -69,6 +72,8 @@ pub struct GridReport {
     pub operator: String,
     /// The absorbing zone along the grid's four sides, if any.
     pub absorbing_zone: Option<PlateZoneReport>,
+    /// The bed's depth below the waterline (m); None: deep water.
+    pub depth: Option<f64>,
 }
 
 /// The absorbing zone of the plate's water as `check` reports it.
@@ -122,6 +127,12 @@ impl PlateCheckReport {
                 })
                 .collect(),
             rolls: c.has_aircraft() && c.landing_beam.roll_inertia.is_some(),
+            motion: c.has_aircraft().then(|| {
+                crate::tools::critical_speeds::MotionReport::new(
+                    c,
+                    &crate::structure::motion::Motion::of(c),
+                )
+            }),
             run: "runs with --no-archive and --history FILE (the plate's headline history; its 3-D archive is still to come)".into(),
         }
     }
@@ -149,6 +160,7 @@ fn grid_report(c: &Config) -> GridReport {
             Some(crate::config::WaterOperator::Dense) => "dense".into(),
             _ => "fast".into(),
         },
+        depth: c.water.depth,
         absorbing_zone: c.water.absorbing_zone.as_ref().map(|z| PlateZoneReport {
             length: z.length,
             strength: z.strength.expect("resolved"),
@@ -190,7 +202,11 @@ impl fmt::Display for PlateCheckReport {
         let g = &self.grid;
         writeln!(
             f,
-            "water           deep, on {} × {} = {} square panels of {} m ({}; the plate {} of them), {} m of free surface beyond each end and {} m beyond each side (water.margin; default the breadth), {} operator",
+            "water           {}, on {} × {} = {} square panels of {} m ({}; the plate {} of them), {} m of free surface beyond each end and {} m beyond each side (water.margin; default the breadth), {} operator",
+            match g.depth {
+                Some(h) => format!("{h} m deep over a flat bed (water.depth: the layer's images in the kernel)"),
+                None => "deep".into(),
+            },
             g.panels_x,
             g.panels_y,
             g.panels_x * g.panels_y,
@@ -235,6 +251,9 @@ impl fmt::Display for PlateCheckReport {
                     "does not roll (no landing_beam.roll_inertia)"
                 }
             )?;
+        }
+        if let Some(m) = &self.motion {
+            write!(f, "{m}")?;
         }
         let n = self.floating_dry_frequencies.len();
         writeln!(

@@ -113,10 +113,17 @@ pub struct FlexuralGravity {
 impl FlexuralGravity {
     /// The waves of a configuration's floating beam over its water.
     pub fn of_deck(c: &crate::config::Config) -> FlexuralGravity {
-        let fb = &c.floating_beam;
+        // Along X a plate's waves are the beam's with EI = D, m = m_p.
+        let (bending_stiffness, mass) = match &c.floating_plate {
+            Some(p) => (p.bending_stiffness, p.mass_per_area),
+            None => (
+                c.floating_beam.bending_stiffness,
+                c.floating_beam.mass_per_length,
+            ),
+        };
         FlexuralGravity {
-            bending_stiffness: fb.bending_stiffness,
-            mass: fb.mass_per_length,
+            bending_stiffness,
+            mass,
             density: c.water.density,
             gravity: c.gravity,
             depth: c.water.depth,

@@ -1,6 +1,6 @@
 //! The water of a plate (issue 26): one uniform grid of square zero-draft
 //! panels on Z = 0, the plate's footprint and the free surface around it
-//! alike, over infinitely deep water.
+//! alike, over infinitely deep water or a flat bed.
 //!
 //! On a flat boundary the double layer vanishes (∂G/∂n = 0 between points
 //! of one plane), so Green's identity on Z = 0 is a single layer alone:
@@ -20,9 +20,11 @@
 //! stepped in time behind the stepper's seam ([`water`]), checked against
 //! closed forms; and the infinite plate's steady response to a moving
 //! footprint ([`steady`]), the reference a settled moving-load run will be
-//! checked against; and the absorbing zone along the grid's four sides
-//! ([`zone`]). The bed's image is the next part of issue 26.
+//! checked against; the absorbing zone along the grid's four sides
+//! ([`zone`]); and a flat bed, by the layer's Neumann function in place of
+//! 1/(2πr) ([`bed`]). Incident waves are the next part of issue 26.
 
+pub mod bed;
 pub mod grid;
 pub mod impulsive;
 pub mod single_layer;

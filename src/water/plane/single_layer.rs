@@ -8,6 +8,7 @@
 //! panel's own centre it is 4h asinh 1 = 4h ln(1 + √2).
 
 use crate::numerics::toeplitz::{smooth_size, Complex, Fft};
+use crate::water::plane::bed::image_table;
 use crate::water::plane::grid::PlaneGrid;
 use std::f64::consts::PI;
 
@@ -46,6 +47,16 @@ fn offset_table(grid: &PlaneGrid) -> Vec<f64> {
     t
 }
 
+/// S + the bed's images and constant by offset (m), a bed `depth` m down
+/// ([`crate::water::plane::bed`]).
+fn bed_table(grid: &PlaneGrid, depth: f64) -> Vec<f64> {
+    offset_table(grid)
+        .iter()
+        .zip(image_table(grid, depth))
+        .map(|(s, b)| s + b)
+        .collect()
+}
+
 /// The dense single-layer matrix (the reference), row-major, `N × N`.
 #[derive(Debug, Clone)]
 pub struct DenseSingleLayer {
@@ -56,7 +67,17 @@ pub struct DenseSingleLayer {
 impl DenseSingleLayer {
     /// S on `grid`.
     pub fn new(grid: &PlaneGrid) -> DenseSingleLayer {
-        let t = offset_table(grid);
+        DenseSingleLayer::of_table(grid, &offset_table(grid))
+    }
+
+    /// The map over a flat bed `depth` m below Z = 0: the layer's Neumann
+    /// function in place of 1/(2πr) ([`crate::water::plane::bed`]).
+    pub fn over_bed(grid: &PlaneGrid, depth: f64) -> DenseSingleLayer {
+        DenseSingleLayer::of_table(grid, &bed_table(grid, depth))
+    }
+
+    /// The block-Toeplitz matrix of an offset table.
+    fn of_table(grid: &PlaneGrid, t: &[f64]) -> DenseSingleLayer {
         let n = grid.len();
         let mut entries = vec![0.0; n * n];
         for i in 0..grid.nx {
@@ -106,6 +127,9 @@ pub struct FastSingleLayer {
     fft_y: Fft,
     /// The circulant's eigenvalues, `mx × my` row-major (x the slow index).
     spectrum: Vec<Complex>,
+    /// Over a bed, what [`FastSingleLayer::approximate_inverse`] takes for
+    /// the map's eigenvalues instead (see [`FastSingleLayer::over_bed`]).
+    preconditioner: Option<Vec<Complex>>,
 }
 
 /// Work space of [`FastSingleLayer::apply`].
@@ -120,10 +144,52 @@ pub struct FastScratch {
 impl FastSingleLayer {
     /// S on `grid`.
     pub fn new(grid: &PlaneGrid) -> FastSingleLayer {
+        FastSingleLayer::of_table(grid, &offset_table(grid))
+    }
+
+    /// The map over a flat bed `depth` m below Z = 0, as
+    /// [`DenseSingleLayer::over_bed`]: one kernel, so the same FFT product.
+    ///
+    /// The embedding's own eigenvalues make a poor preconditioner here: the
+    /// layer's kernel is logarithmic far out and does not decay, so the
+    /// wrapped circulant is far from the grid's matrix at low frequencies
+    /// (the free-surface solves took 220–300 CG iterations on Endo and
+    /// Yago's tank, against about 20 on deep water). The preconditioner
+    /// takes instead deep water's eigenvalues times coth(|k|h), the bed's
+    /// symbol over the deep one at each of the embedding's frequencies k
+    /// (its own eigenvalue at k = 0).
+    pub fn over_bed(grid: &PlaneGrid, depth: f64) -> FastSingleLayer {
+        let mut fast = FastSingleLayer::of_table(grid, &bed_table(grid, depth));
+        let deep = FastSingleLayer::of_table(grid, &offset_table(grid));
+        let (mx, my) = (fast.mx, fast.my);
+        let frequency = |i: usize, m: usize| {
+            let j = if i <= m / 2 {
+                i as f64
+            } else {
+                i as f64 - m as f64
+            };
+            2.0 * PI * j / (m as f64 * grid.panel)
+        };
+        let mut pre = deep.spectrum;
+        for p in 0..mx {
+            for q in 0..my {
+                let k = frequency(p, mx).hypot(frequency(q, my));
+                pre[p * my + q] = if k == 0.0 {
+                    fast.spectrum[0]
+                } else {
+                    pre[p * my + q] / (k * depth).tanh()
+                };
+            }
+        }
+        fast.preconditioner = Some(pre);
+        fast
+    }
+
+    /// The circulant embedding of an offset table's block-Toeplitz matrix.
+    fn of_table(grid: &PlaneGrid, t: &[f64]) -> FastSingleLayer {
         let (nx, ny) = (grid.nx, grid.ny);
         // Every offset −(n − 1)…n − 1 once: 2n − 1 points a direction.
         let (mx, my) = (smooth_size(2 * nx - 1), smooth_size(2 * ny - 1));
-        let t = offset_table(grid);
         let mut c = vec![Complex::new(0.0, 0.0); mx * my];
         for p in 0..mx {
             // Offsets 0..nx−1 ahead, and −(nx−1)..−1 wrapped to the end.
@@ -158,6 +224,7 @@ impl FastSingleLayer {
             fft_x,
             fft_y,
             spectrum: c,
+            preconditioner: None,
         }
     }
 
@@ -180,19 +247,21 @@ impl FastSingleLayer {
         out: &mut [f64],
         s: &mut FastScratch,
     ) {
-        self.through_spectrum(x, out, s, |z, e| *z /= a + k * e.re.max(0.0));
+        let symbol = self.preconditioner.as_ref().unwrap_or(&self.spectrum);
+        self.through(symbol, x, out, s, |z, e| *z /= a + k * e.re.max(0.0));
     }
 
     /// `out = S x` (panel order of the grid).
     pub fn apply(&self, x: &[f64], out: &mut [f64], s: &mut FastScratch) {
-        self.through_spectrum(x, out, s, |z, e| *z *= e);
+        self.through(&self.spectrum, x, out, s, |z, e| *z *= e);
     }
 
     /// x embedded in the circulant's field, transformed, each frequency
-    /// changed by `op` with the circulant's eigenvalue there, transformed
+    /// changed by `op` with `spectrum`'s eigenvalue there, transformed
     /// back (Fft::inverse scales by 1/n in each direction) and read out.
-    fn through_spectrum(
+    fn through(
         &self,
+        spectrum: &[Complex],
         x: &[f64],
         out: &mut [f64],
         s: &mut FastScratch,
@@ -207,7 +276,7 @@ impl FastSingleLayer {
             }
         }
         transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, false);
-        for (z, e) in field.iter_mut().zip(&self.spectrum) {
+        for (z, e) in field.iter_mut().zip(spectrum) {
             op(z, e);
         }
         transform(&mut field, mx, my, &self.fft_x, &self.fft_y, s, true);

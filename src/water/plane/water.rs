@@ -72,6 +72,8 @@ pub struct PlaneSea {
     pub gravity: f64,
     /// The absorbing zone's rates on the grid, if there is one.
     pub zone: Option<PlaneZone>,
+    /// Depth h of a flat bed below Z = 0 (m); None: infinitely deep.
+    pub depth: Option<f64>,
 }
 
 /// The plate's water on a plane grid.
@@ -138,6 +140,7 @@ impl PlaneWater {
             density,
             gravity,
             zone,
+            depth,
         } = sea;
         let n = grid.len();
         assert_eq!(wetted.len(), n, "one flag a panel");
@@ -162,7 +165,10 @@ impl PlaneWater {
                 .collect(),
             None => vec![1.0; free.len()],
         };
-        let fast = FastSingleLayer::new(&grid);
+        let fast = match depth {
+            Some(h) => FastSingleLayer::over_bed(&grid, h),
+            None => FastSingleLayer::new(&grid),
+        };
         let area = grid.panel * grid.panel;
         let modes = shapes.len();
         let cd = DMatrix::from_fn(modes, footprint.len(), |m, k| {
@@ -174,7 +180,10 @@ impl PlaneWater {
         let mut dense_parts = None;
         let solver = match operator {
             PlaneOperator::Dense => {
-                let s = DenseSingleLayer::new(&grid);
+                let s = match depth {
+                    Some(h) => DenseSingleLayer::over_bed(&grid, h),
+                    None => DenseSingleLayer::new(&grid),
+                };
                 let mut m = DMatrix::from_fn(n, n, |i, j| {
                     if wetted[j] {
                         0.0
@@ -278,6 +287,11 @@ impl PlaneWater {
     /// The panels under the plate, in panel order.
     pub fn footprint(&self) -> &[usize] {
         &self.footprint
+    }
+
+    /// The absorbing zone's rates on the grid, if there is one.
+    pub fn zone(&self) -> Option<&PlaneZone> {
+        self.zone.as_ref()
     }
 
     /// Water density ρ (kg/m³).
