@@ -123,7 +123,10 @@ fn plate_landing_for(path: &str) -> Value {
     doc["landing_beam"]["roll_inertia"] = json!(0.5);
     // Its zone fits its own margin only: without the margin it would not,
     // and the plate-only paths are probed one at a time.
-    doc["water"].as_object_mut().unwrap().remove("absorbing_zone");
+    doc["water"]
+        .as_object_mut()
+        .unwrap()
+        .remove("absorbing_zone");
     if path.starts_with("water.margin") {
         doc["water"]["margin"] = json!({ "x": 9.75, "y": 3.9 });
     }

@@ -5,7 +5,7 @@
 
 use crate::observe::gear::observe_gear;
 use crate::observe::observation::{Energy, Observation};
-use crate::observe::work::{carry_work, stored_structure_energy};
+use crate::observe::work::{carry_work, stored_structure_energy, ZoneLedger};
 use crate::time::stepper::Stepper;
 use crate::water::mesh::ElementKind;
 use nalgebra::DMatrix;
@@ -16,10 +16,8 @@ use nalgebra::DMatrix;
 pub struct LineObservation {
     /// The stored energy of the initial state (J per unit width).
     energy0: f64,
-    /// The absorbing zone's power (ρ/g)∫N₁φ̇² and spring energy
-    /// ½(ρ/g)∫N₀φ² at the previous step (D12).
-    zone_power: f64,
-    zone_spring: f64,
+    /// The absorbing zone's account (D12).
+    zone: ZoneLedger,
     /// Incident waves: u_I on the structure's elements, φ̇_I at the
     /// interface centres, the Froude–Krylov load C_d φ̇_I on the modes and
     /// the disturbance's source power Σ ℓ φ̇_D u_I, at this step (and the
@@ -217,18 +215,11 @@ impl LineObservation {
         e.water_kinetic = 0.5 * rho * wk;
         e.free_surface = 0.5 * rho / g * fs;
         if m.water.zone.is_some() {
-            // Dissipated so far (trapezoid) plus what the spring holds now.
-            let prev = obs.energy;
-            let spring_prev = self.zone_spring;
-            let dissipated = if step > 0 {
-                prev.zone_absorbed.unwrap_or(0.0) - spring_prev
-                    + 0.5 * m.scheme.dt * (self.zone_power + zone_power)
-            } else {
-                0.0
-            };
-            e.zone_absorbed = Some(dissipated + zone_spring);
-            self.zone_power = zone_power;
-            self.zone_spring = zone_spring;
+            let prev = (step > 0).then(|| obs.energy.zone_absorbed.unwrap_or(0.0));
+            e.zone_absorbed = Some(
+                self.zone
+                    .absorbed(prev, m.scheme.dt, zone_power, zone_spring),
+            );
         }
         if step > 0 {
             carry_work(sim, &obs.energy, &mut e);

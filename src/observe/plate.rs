@@ -11,7 +11,7 @@ use crate::observe::gear::observe_gear;
 use crate::observe::history::{csv_row, HISTORY_COLUMNS, HISTORY_LEN};
 use crate::observe::observation::{ContactEvent, Energy, GearObservation, Scales};
 use crate::observe::run::{step_loop, Stepping};
-use crate::observe::work::{carry_work, stored_structure_energy};
+use crate::observe::work::{carry_work, stored_structure_energy, ZoneLedger};
 use crate::time::plate_model::PlateModel;
 use crate::time::stepper::Stepper;
 use crate::water::WaterState;
@@ -146,10 +146,8 @@ pub struct PlateSimulation<'m> {
     /// The landing beam's centre height at t = 0 (m): where a take-off's
     /// climb-out is measured from.
     start_height: f64,
-    /// The absorbing zone's power (ρ/g)∫∫N₁φ̇² (W) and spring energy
-    /// ½(ρ/g)∫∫N₀φ² (J) at the step observed last.
-    zone_power: f64,
-    zone_spring: f64,
+    /// The absorbing zone's account.
+    zone: ZoneLedger,
     /// Mode values and derivatives scratch (one entry a plate mode).
     scratch: Vec<f64>,
 }
@@ -168,8 +166,7 @@ impl<'m> PlateSimulation<'m> {
             },
             energy0: 0.0,
             start_height: 0.0,
-            zone_power: 0.0,
-            zone_spring: 0.0,
+            zone: ZoneLedger::default(),
             scratch: vec![0.0; model.plate().len()],
         };
         sim.update();
@@ -328,16 +325,11 @@ impl<'m> PlateSimulation<'m> {
             }
             zone_power *= rho / g * area;
             zone_spring *= 0.5 * rho / g * area;
-            // Dissipated so far (trapezoid) plus what the spring holds now.
-            let dissipated = if o.step > 0 {
-                o.energy.zone_absorbed.unwrap_or(0.0) - self.zone_spring
-                    + 0.5 * m.scheme.dt * (self.zone_power + zone_power)
-            } else {
-                0.0
-            };
-            e.zone_absorbed = Some(dissipated + zone_spring);
-            self.zone_power = zone_power;
-            self.zone_spring = zone_spring;
+            let prev = (o.step > 0).then(|| o.energy.zone_absorbed.unwrap_or(0.0));
+            e.zone_absorbed = Some(
+                self.zone
+                    .absorbed(prev, m.scheme.dt, zone_power, zone_spring),
+            );
         }
         e.water_kinetic = 0.5 * rho * wk * area;
         e.free_surface = 0.5 * rho / g * fs * area;

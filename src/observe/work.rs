@@ -4,7 +4,8 @@
 //! step by the gear's dampers, the contact sliding along the deck, the
 //! units touching down or lifting off, the aerodynamic loads and the
 //! scheme itself. The water's terms are each model's own
-//! ([`crate::observe::line`], [`crate::observe::plate`]).
+//! ([`crate::observe::line`], [`crate::observe::plate`]), but for the
+//! absorbing zone's ledger ([`ZoneLedger`]), which both keep alike.
 
 use crate::observe::observation::Energy;
 use crate::time::coupled::Coupled;
@@ -112,5 +113,31 @@ pub(crate) fn carry_work<M: Coupled>(sim: &Stepper<'_, M>, prev: &Energy, e: &mu
         // The rotation couple's, over Δq₂: aerodynamic work too.
         let (r0, r1) = (m.rotation_load(t - dt), m.rotation_load(t));
         e.lift_work += 0.5 * (r0 + r1) * (xs[1] - prev_x[1]);
+    }
+}
+
+/// The absorbing zone's account (D12): its power (ρ/g)∫N₁φ̇² (W) and
+/// spring energy ½(ρ/g)∫N₀φ² (J) at the step seen last, from which each
+/// step's `zone_absorbed` follows.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ZoneLedger {
+    power: f64,
+    spring: f64,
+}
+
+impl ZoneLedger {
+    /// The energy the zone has taken up to this step (J): what it
+    /// dissipated so far (the trapezoidal rule over the step of `dt` s,
+    /// from `prev`, the previous step's figure, none at the first step)
+    /// plus what its spring holds now; this step's `power` and `spring`
+    /// are kept for the next.
+    pub(crate) fn absorbed(&mut self, prev: Option<f64>, dt: f64, power: f64, spring: f64) -> f64 {
+        let dissipated = match prev {
+            Some(p) => p - self.spring + 0.5 * dt * (self.power + power),
+            None => 0.0,
+        };
+        self.power = power;
+        self.spring = spring;
+        dissipated + spring
     }
 }
