@@ -136,6 +136,90 @@ fn a_footprint_on_a_large_plate_deflects_as_on_the_infinite_plate() {
     assert!((w1 / w0 - 1.0).abs() < 1e-9, "{w1:e} vs {w0:e}");
 }
 
+/// The period (s) of the water waves whose group velocity is `u` (m/s),
+/// seen from the load: ω − Uk at the k where ∂ω/∂k = U, ω² = gk tanh(kh)
+/// (g/(4U) on deep water); by bisection (the group velocity falls with k
+/// from √(gh)).
+fn accompanying_period(u: f64, depth: Option<f64>) -> f64 {
+    let omega = |k: f64| match depth {
+        Some(h) => (G * k * (k * h).tanh()).sqrt(),
+        None => (G * k).sqrt(),
+    };
+    let group = |k: f64| (omega(k * (1.0 + 1e-6)) - omega(k * (1.0 - 1e-6))) / (2e-6 * k);
+    let (mut lo, mut hi) = (1e-8f64, 1e3f64);
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if group(mid) > u {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let k = (lo * hi).sqrt();
+    2.0 * PI / (omega(k) - u * k)
+}
+
+/// The moving footprint of (d) over water `depth` deep (None: deep), run
+/// to `end` s: the steady and static deflections under it, the run's mean
+/// over the last period of the waves that go with it, its worst step
+/// there, and that period.
+fn moving_footprint(depth: Option<f64>, end: f64) -> (f64, f64, f64, f64, f64) {
+    let (d, m) = (4.0e8, 250.0);
+    let k = 1025.0 * G;
+    let ell = (d / k).powf(0.25);
+    let plate = FloatingPlate {
+        bending_stiffness: d,
+        mass: m,
+        density: 1025.0,
+        gravity: G,
+        depth,
+    };
+    let u = 0.5 * plate.least_phase_speed();
+    let weight = 2.0e5;
+    let mut v = json!({
+        "gravity": G,
+        "landing_beam": { "length": 1.0, "bending_stiffness": 1.0e10, "mass_per_length": weight / G, "modes": 2 },
+        "floating_plate": { "length": 32.0 * ell, "breadth": 8.0 * ell, "thickness": 1.0, "draft": m / 1025.0,
+                            "bending_stiffness": d, "poisson_ratio": 0.3, "mass_per_area": m,
+                            "modes": { "x": 40, "y": 10 } },
+        "gear": [{ "name": "main", "position": 0.0, "stiffness": 1.0e9, "damping": 0.0, "free_length": 1.0,
+                   "footprint": { "length": ell, "width": ell } }],
+        "touchdown": { "x": -13.0 * ell, "z": 1.5, "vx": 0.0, "vz": 0.0, "settled": true },
+        "motion": [{ "ax": 1.0, "until": { "speed": u } }],
+        "water": { "density": 1025.0, "panel_size": 0.5 * ell, "margin": 3.0 * ell,
+                   "absorbing_zone": { "length": 2.0 * ell } },
+        "time": { "step": 0.05, "end": end }
+    });
+    if let Some(h) = depth {
+        v["water"]["depth"] = json!(h);
+    }
+    let (_, h) = run(&v);
+    let steady = plate
+        .steady_footprint_deflection(weight, ell, ell, u, 0.0, 0.0)
+        .expect("below c_min");
+    let stat = -patch_centre_deflection(weight, ell, ell, d, k);
+    let period = accompanying_period(u, depth);
+    let last = h.steps.last().expect("steps").t;
+    let window: Vec<f64> = h
+        .steps
+        .iter()
+        .filter(|s| s.t > last - period)
+        .map(|s| s.deck[0].w)
+        .collect();
+    let mean = window.iter().sum::<f64>() / window.len() as f64;
+    let worst = window
+        .iter()
+        .map(|w| (w / steady - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "depth {depth:?}, U = {u:.3} m/s: steady {steady:.5e} m, static {stat:.5e} m ({:+.2} %); the run's mean over the last {period:.1} s {mean:.5e} m ({:+.2} % of steady), worst step {:.2} %",
+        100.0 * (steady / stat - 1.0),
+        100.0 * (mean / steady - 1.0),
+        100.0 * worst
+    );
+    (steady, stat, mean, worst, period)
+}
+
 /// (d) A moving footprint against the infinite plate's steady solution
 /// (src/water/plane/steady.rs). A footprint ℓ × ℓ on the centreline of a
 /// plate 32ℓ × 8ℓ (D = 4e8 N m, 250 kg/m², ℓ = 14.1 m; 40 × 10 plate
@@ -154,55 +238,26 @@ fn a_footprint_on_a_large_plate_deflects_as_on_the_infinite_plate() {
 /// (measured 4.1 %, at its start).
 #[test]
 fn a_moving_footprint_averages_the_infinite_plates_steady_deflection() {
-    let (d, m) = (4.0e8, 250.0);
-    let k = 1025.0 * G;
-    let ell = (d / k).powf(0.25);
-    let plate = FloatingPlate {
-        bending_stiffness: d,
-        mass: m,
-        density: 1025.0,
-        gravity: G,
-    };
-    let u = 0.5 * plate.least_phase_speed();
-    let weight = 2.0e5;
-    let v = json!({
-        "gravity": G,
-        "landing_beam": { "length": 1.0, "bending_stiffness": 1.0e10, "mass_per_length": weight / G, "modes": 2 },
-        "floating_plate": { "length": 32.0 * ell, "breadth": 8.0 * ell, "thickness": 1.0, "draft": m / 1025.0,
-                            "bending_stiffness": d, "poisson_ratio": 0.3, "mass_per_area": m,
-                            "modes": { "x": 40, "y": 10 } },
-        "gear": [{ "name": "main", "position": 0.0, "stiffness": 1.0e9, "damping": 0.0, "free_length": 1.0,
-                   "footprint": { "length": ell, "width": ell } }],
-        "touchdown": { "x": -13.0 * ell, "z": 1.5, "vx": 0.0, "vz": 0.0, "settled": true },
-        "motion": [{ "ax": 1.0, "until": { "speed": u } }],
-        "water": { "density": 1025.0, "panel_size": 0.5 * ell, "margin": 3.0 * ell,
-                   "absorbing_zone": { "length": 2.0 * ell } },
-        "time": { "step": 0.05, "end": 30.0 }
-    });
-    let (_, h) = run(&v);
-    let steady = plate
-        .steady_footprint_deflection(weight, ell, ell, u, 0.0, 0.0)
-        .expect("below c_min");
-    let stat = -patch_centre_deflection(weight, ell, ell, d, k);
-    let period = 8.0 * PI * u / G;
-    let last = h.steps.last().expect("steps").t;
-    let window: Vec<f64> = h
-        .steps
-        .iter()
-        .filter(|s| s.t > last - period)
-        .map(|s| s.deck[0].w)
-        .collect();
-    let mean = window.iter().sum::<f64>() / window.len() as f64;
-    let worst = window
-        .iter()
-        .map(|w| (w / steady - 1.0).abs())
-        .fold(0.0, f64::max);
-    println!(
-        "U = {u:.3} m/s: steady {steady:.5e} m, static {stat:.5e} m ({:+.2} %); the run's mean over the last {period:.1} s {mean:.5e} m ({:+.2} % of steady), worst step {:.2} %",
-        100.0 * (steady / stat - 1.0),
-        100.0 * (mean / steady - 1.0),
-        100.0 * worst
-    );
+    let (steady, stat, mean, worst, period) = moving_footprint(None, 30.0);
+    assert!((period - 8.0 * PI * 7.745 / G).abs() < 0.01, "{period}");
+    assert!((steady / stat - 1.0) > 0.05, "the speed must tell");
+    assert!((mean / steady - 1.0).abs() < 0.01, "{mean:e} vs {steady:e}");
+    assert!(worst < 0.05, "{worst}");
+}
+/// (d) over a bed ℓ deep (h = 14.1 m): the same run with `water.depth`,
+/// against the infinite plate's steady deflection over that depth (added
+/// mass ρ coth(|k|h)/|k|). Over the bed c_min is lower, U = 0.5 c_min(h),
+/// and the waves that go with the load have the period of ω² = gk tanh kh
+/// at group velocity U (17.7 s). Those waves fade more slowly here: to t =
+/// 30 s the mean over the last period is +1.2 % off the steady (worst step
+/// 2.6 %; with margins of 5ℓ and a 4ℓ zone +1.4 %, so not the grid's
+/// truncation); to t = 40 s, as run here, −0.50 % (worst step 1.2 %),
+/// the steady deflection 9.4 % deeper than the static (measured).
+/// Asserted as on deep water.
+#[test]
+fn over_a_bed_a_moving_footprint_averages_the_steady_deflection_over_that_depth() {
+    let depth = (4.0e8 / (1025.0 * G)).powf(0.25);
+    let (steady, stat, mean, worst, _) = moving_footprint(Some(depth), 40.0);
     assert!((steady / stat - 1.0) > 0.05, "the speed must tell");
     assert!((mean / steady - 1.0).abs() < 0.01, "{mean:e} vs {steady:e}");
     assert!(worst < 0.05, "{worst}");

@@ -14,6 +14,7 @@ fn plate() -> FloatingPlate {
         mass: 1025.0,
         density: 1025.0,
         gravity: 9.8,
+        depth: None,
     }
 }
 
@@ -91,4 +92,36 @@ fn a_wide_footprint_deflects_as_the_floating_beam_under_its_line_load() {
         );
         assert!((w3 / w2 - 1.0).abs() < 0.01, "{w3} vs {w2}");
     }
+}
+
+/// Over a bed: at rest the depth does not matter (the static patch); at
+/// speed the bed's larger added mass ρ coth(|k|h)/|k| deepens the response
+/// at the same U, the more the shallower the bed, and a bed 100 ℓ down is
+/// deep water (coth → 1 wherever the footprint's transform is not small;
+/// within 1e-6). And c_min falls over a bed.
+#[test]
+fn over_a_bed_the_added_mass_deepens_the_response_and_a_deep_bed_is_deep_water() {
+    let deep = plate();
+    let ell = deep.characteristic_length();
+    let over = |h: f64| FloatingPlate {
+        depth: Some(h),
+        ..deep
+    };
+    let u = 0.4 * over(ell).least_phase_speed();
+    let at = |p: &FloatingPlate, u: f64| {
+        p.steady_footprint_deflection(1.0, ell, ell, u, 0.0, 0.0)
+            .unwrap()
+    };
+    let rest = at(&deep, 0.0);
+    assert!((at(&over(ell), 0.0) / rest - 1.0).abs() < 1e-12);
+    let (w_deep, w_far, w_1, w_half) = (
+        at(&deep, u),
+        at(&over(100.0 * ell), u),
+        at(&over(ell), u),
+        at(&over(0.5 * ell), u),
+    );
+    println!("U = {u:.3} m/s: deep {w_deep:e}, h = 100ℓ {w_far:e}, ℓ {w_1:e}, ℓ/2 {w_half:e}");
+    assert!((w_far / w_deep - 1.0).abs() < 1e-6);
+    assert!(w_half < w_1 && w_1 < w_deep && w_deep < rest);
+    assert!(over(ell).least_phase_speed() < deep.least_phase_speed());
 }

@@ -1,10 +1,11 @@
-//! The steady deflection of an infinite floating plate on deep water under
-//! a uniform rectangular footprint moving at U along X: the reference a
-//! settled moving-load run on the plate is checked against (issue 26 (d)).
+//! The steady deflection of an infinite floating plate on deep water, or
+//! over a flat bed, under a uniform rectangular footprint moving at U along
+//! X: the reference a settled moving-load run on the plate is checked
+//! against (issue 26 (d)).
 //!
 //! In the frame moving with the load, a component e^{i(k_x ξ + k_y y)} has
 //! frequency U k_x; deep water under it answers with the added mass ρ/|k|
-//! per area, hydrostatics with ρg, so
+//! per area (ρ coth(|k|h)/|k| over a bed h down), hydrostatics with ρg, so
 //! `W(ξ, y) = −(P/4π²) ∫∫ F̂(k) e^{i(k_x ξ + k_y y)} / 𝒟(k) dk`,
 //! `𝒟 = D|k|⁴ + ρg − U² k_x² (m + ρ/|k|)`, with F̂ = sinc(k_x s_x/2)
 //! sinc(k_y s_y/2) the footprint's transform. Below the least phase speed
@@ -17,7 +18,7 @@ use crate::numerics::quadrature::{composite_gauss, graded_gauss};
 use crate::water::steady::FloatingBeam;
 use std::f64::consts::PI;
 
-/// An infinite Kirchhoff plate floating on deep water.
+/// An infinite Kirchhoff plate floating on deep water, or over a bed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FloatingPlate {
     /// D (N m).
@@ -28,6 +29,8 @@ pub struct FloatingPlate {
     pub density: f64,
     /// g (m/s²).
     pub gravity: f64,
+    /// Depth h of a flat bed (m); None: deep water.
+    pub depth: Option<f64>,
 }
 
 impl FloatingPlate {
@@ -39,7 +42,7 @@ impl FloatingPlate {
             mass: self.mass,
             density: self.density,
             gravity: self.gravity,
-            depth: None,
+            depth: self.depth,
         }
         .least_phase_speed()
     }
@@ -95,7 +98,11 @@ impl FloatingPlate {
             let (c, s) = (t.cos(), t.sin());
             for (k, w_k) in kappa.iter().zip(&wk) {
                 let (kx, ky) = (k * c, k * s);
-                let den = d * k.powi(4) + rho * g - u * u * kx * kx * (m + rho / k);
+                let added = match self.depth {
+                    Some(h) => rho / (k * h).tanh() / k,
+                    None => rho / k,
+                };
+                let den = d * k.powi(4) + rho * g - u * u * kx * kx * (m + added);
                 let f = sinc(0.5 * kx * sx) * sinc(0.5 * ky * sy);
                 sum += w_t * w_k * k * f * (kx * xi).cos() * (ky * y).cos() / den;
             }
