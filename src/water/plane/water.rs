@@ -64,7 +64,8 @@ enum Solver {
     Fast,
 }
 
-/// The water's own constants: density, gravity and the absorbing zone.
+/// The water's own constants: density, gravity, the absorbing zone and
+/// the bed.
 pub struct PlaneSea {
     /// ρ (kg/m³).
     pub density: f64,
