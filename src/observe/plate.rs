@@ -355,17 +355,11 @@ impl Stepping for PlateSimulation<'_> {
     /// Every unit off the deck and the aircraft's centre
     /// `start.climb_out_height` above where it stood parked, as in 2-D.
     fn climbed_out(&self) -> bool {
-        let Some(h) = self
-            .stepper
-            .model()
-            .config
-            .start
-            .as_ref()
-            .and_then(|s| s.climb_out_height)
-        else {
-            return false;
-        };
-        self.obs.gear.in_contact.iter().all(|&c| !c) && self.obs.landing_z - self.start_height >= h
+        crate::observe::run::climbed_out(
+            &self.stepper.model().config,
+            &self.obs.gear.in_contact,
+            self.obs.landing_z - self.start_height,
+        )
     }
 }
 

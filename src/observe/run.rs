@@ -88,11 +88,11 @@ impl<'m> Simulation<'m> {
     /// every unit off the deck and the aircraft's centre that far above
     /// where it started.
     fn climbed_out(&self) -> bool {
-        let model = self.stepper.model();
-        let Some(h) = model.config.start.as_ref().and_then(|s| s.climb_out_height) else {
-            return false;
-        };
-        self.obs.gear.in_contact.iter().all(|&c| !c) && self.obs.landing_z - self.start_height >= h
+        climbed_out(
+            &self.stepper.model().config,
+            &self.obs.gear.in_contact,
+            self.obs.landing_z - self.start_height,
+        )
     }
 
     /// Run to the configured end (or until `stop` is set), feeding
@@ -147,6 +147,16 @@ impl Stepping for Simulation<'_> {
     }
     fn climbed_out(&self) -> bool {
         Simulation::climbed_out(self)
+    }
+}
+
+/// Whether a take-off of `config` has climbed out: every unit off the deck
+/// (`in_contact` all false) and the aircraft's centre `rise` m above where
+/// it started, at least `start.climb_out_height` (never without one).
+pub(crate) fn climbed_out(config: &crate::config::Config, in_contact: &[bool], rise: f64) -> bool {
+    match config.start.as_ref().and_then(|s| s.climb_out_height) {
+        Some(h) => in_contact.iter().all(|&c| !c) && rise >= h,
+        None => false,
     }
 }
 
